@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Fulcrum needs (only the missing ones), then
+# configures and builds a release build in ./build. Sourced by demo.sh/test.sh.
+set -euo pipefail
+
+FULCRUM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${FULCRUM_BUILD_DIR:-$FULCRUM_ROOT/build}"
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev liburdfdom-dev liburdfdom-tools
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev
+  libmujoco-dev libqhull-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "fulcrum: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -y -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+JOBS="$(nproc 2>/dev/null || echo 2)"
+cmake -S "$FULCRUM_ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${FULCRUM_CMAKE_ARGS:-}
+cmake --build "$BUILD_DIR" -j "$JOBS"
