@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # Reproducible floating point: no contraction into FMA, no fast-math, -O2 in release.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
 
 option(FULCRUM_BUILD_TESTS "Build the test suite" ON)
