@@ -1,1 +1,16 @@
-# filled below
+# Benchmarks (Google Benchmark). Built with the project's flags (-O2 -ffp-contract=off,
+# no -ffast-math, no -march): run bench/run.sh for a release build and JSON output.
+find_package(benchmark REQUIRED)
+
+# Per-robot algorithms on the shared URDFs (skipped at run time when the folder is absent).
+add_executable(fulcrum_bench_algorithms bench_algorithms.cpp)
+target_link_libraries(fulcrum_bench_algorithms PRIVATE fulcrum::engine fulcrum::robots benchmark::benchmark)
+target_compile_definitions(fulcrum_bench_algorithms PRIVATE FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}")
+
+# Synthetic chains and binary trees of 8..1024 bodies (engine only).
+add_executable(fulcrum_bench_scaling bench_scaling.cpp)
+target_link_libraries(fulcrum_bench_scaling PRIVATE fulcrum::engine benchmark::benchmark)
+
+foreach(t fulcrum_bench_algorithms fulcrum_bench_scaling)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()
