@@ -80,4 +80,50 @@ inline VecX integrate(const Model& m, const VecX& q, const VecX& v, double dt) {
   return out;
 }
 
+// A random physical inertia: box-like principal moments, random orientation and CoM.
+inline Inertia randomInertia(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.2, 1.0), S(-1.0, 1.0);
+  const double m = 0.5 + 2.0 * U(rng);
+  const double a = U(rng), b = U(rng), c = U(rng);
+  const Vec3 diag(m * (b * b + c * c) / 12.0, m * (a * a + c * c) / 12.0, m * (a * a + b * b) / 12.0);
+  const Quat Q = Quat(S(rng), S(rng), S(rng), S(rng)).normalized();
+  const Mat3 R = Q.toRotationMatrix();
+  return Inertia(m, Vec3(0.3 * S(rng), 0.3 * S(rng), 0.3 * S(rng)), R * diag.asDiagonal() * R.transpose());
+}
+
+// A random tree of n links: random parents, placements and axes; a mix of
+// revolute, continuous, prismatic and (when allow_fixed) fixed joints, with
+// armature and damping on some joints.
+inline Model randomTree(int n, std::mt19937_64& rng, bool floating, bool allow_fixed = true,
+                        bool with_armature = true) {
+  std::uniform_real_distribution<double> S(-1.0, 1.0), U(0.0, 1.0);
+  std::uniform_int_distribution<int> T(0, 9);
+  ModelBuilder b("random_tree_" + std::to_string(n));
+  b.addRoot("link0", randomInertia(rng), floating);
+  for (int i = 1; i < n; ++i) {
+    std::uniform_int_distribution<int> P(0, i - 1);
+    const int parent = P(rng);
+    ModelBuilder::JointSpec j;
+    j.name = "joint" + std::to_string(i);
+    const int t = T(rng);
+    j.type = t < 6 ? JointType::Revolute : t < 7 ? JointType::Continuous : t < 9 ? JointType::Prismatic
+                                                                               : JointType::Fixed;
+    if (!allow_fixed && j.type == JointType::Fixed) j.type = JointType::Revolute;
+    const Quat Q = Quat(S(rng), S(rng), S(rng), S(rng)).normalized();
+    j.placement = Transform(Q.toRotationMatrix(), Vec3(0.5 * S(rng), 0.5 * S(rng), 0.5 * S(rng)));
+    j.axis = Vec3(S(rng), S(rng), S(rng)).normalized();
+    if (with_armature && U(rng) < 0.5) j.armature = 0.1 * U(rng);
+    if (with_armature && U(rng) < 0.5) j.damping = 0.2 * U(rng);
+    b.addLink("link" + std::to_string(parent), j, "link" + std::to_string(i), randomInertia(rng));
+  }
+  return b.build();
+}
+
+// Relative difference ||a - b||_inf / max(1, ||b||_inf).
+template <class A, class B>
+double relDiff(const A& a, const B& b) {
+  const double d = (a - b).cwiseAbs().maxCoeff();
+  return d / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
 }  // namespace fulcrum::test

@@ -21,7 +21,9 @@ const MatX& crba(const Model& m, Data& d, const VecX& q) {
     const int k = m.v_idx[i];
     if (m.jtype[i] == JointType::Free) {
       d.U0.noalias() = d.IA[i] * d.S0;
-      d.M.block<6, 6>(k, k).noalias() = d.S0.transpose() * d.U0;
+      const Mat6 Mb = d.S0.transpose() * d.U0;
+      // Exactly symmetric: take the upper triangle for both halves.
+      d.M.block<6, 6>(k, k) = Mb.selfadjointView<Eigen::Upper>();
       continue;
     }
     const Vec6 F = d.IA[i] * d.S[i].m;

@@ -1,0 +1,109 @@
+// No algorithm call touches the heap: a replaced global operator new counts
+// allocations while the calls run.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "test_util.h"
+
+namespace {
+std::atomic<long> g_allocs{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t al) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(al);
+  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace fulcrum::test {
+namespace {
+
+struct Counter {
+  Counter() {
+    g_allocs = 0;
+    g_counting = true;
+  }
+  long stop() {
+    g_counting = false;
+    return g_allocs.load();
+  }
+};
+
+void checkModel(const Model& m, const std::string& name) {
+  Data d(m);
+  std::mt19937_64 rng(11);
+  const VecX q = randomConfiguration(m, rng), v = randomVector(m.nv, rng), a = randomVector(m.nv, rng);
+  const VecX tau = randomVector(m.nv, rng);
+  std::vector<Force> fext(m.nb);
+  VecX b = randomVector(m.nv, rng);
+  double sink = 0.0;
+
+  // The counter must see an allocation: proves the hook works in this binary.
+  {
+    Counter c;
+    VecX* p = new VecX(VecX::Zero(m.nv + 1));
+    const long n = c.stop();
+    delete p;
+    ASSERT_GE(n, 1);
+  }
+
+  Counter c;
+  forwardKinematics(m, d, q);
+  forwardKinematics(m, d, q, v);
+  forwardKinematics(m, d, q, v, a);
+  updateFramePlacements(m, d);
+  for (int f = 0; f < static_cast<int>(m.frames.size()); ++f) {
+    frameJacobian(m, d, f);
+    sink += frameVelocityWorldAligned(m, d, f).m[0] + frameAccelerationWorldAligned(m, d, f).m[1];
+  }
+  rnea(m, d, q, v, a);
+  rnea(m, d, q, v, a, &fext);
+  nonLinearEffects(m, d, q, v);
+  generalizedGravity(m, d, q);
+  crba(m, d, q);
+  factorLTDL(m, d);
+  solveLTDL(m, d, b);
+  aba(m, d, q, v, tau);
+  aba(m, d, q, v, tau, &fext);
+  computeCentroidalMomentum(m, d, q, v);
+  centroidalMomentumMatrix(m, d, q);
+  centerOfMass(m, d, q);
+  sink += kineticEnergy(m, d, q, v) + potentialEnergy(m, d, q);
+  sink += angularMomentumAbout(d, Vec3(0.1, 0.2, 0.3)).norm();
+  const long n = c.stop();
+  EXPECT_EQ(n, 0) << name << ": heap allocations inside algorithm calls";
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(NoAlloc, RandomTrees) {
+  std::mt19937_64 rng(1);
+  for (bool floating : {false, true}) checkModel(randomTree(25, rng, floating), floating ? "tree floating" : "tree fixed");
+}
+
+TEST(NoAlloc, SharedRobots) {
+  FULCRUM_SKIP_WITHOUT_SHARED();
+  for (const std::string& path : sharedUrdfs())
+    for (bool floating : {false, true}) checkModel(robots::loadUrdf(path, floating), path);
+}
+
+}  // namespace
+}  // namespace fulcrum::test
