@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -147,11 +148,25 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
     console_bridge::restorePreviousOutputHandler();
     errors = collector.errors;
   }
-  if (!urdf_model) {
+  // urdfdom logs some errors and still returns a model: a <mass>, <inertia>
+  // or inertial <origin> it cannot parse drops the whole <inertial> (the link
+  // would load massless). Any logged error is a failure.
+  if (!urdf_model || !errors.empty()) {
     throw ModelError(src + ": invalid URDF: " + (errors.empty() ? std::string("parser failed") : trimmed(errors)));
   }
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) throw ModelError(src + ": invalid URDF: no root link");
+  // urdfdom accepts a link that is the child of two joints (a kinematic loop)
+  // and keeps one parent; walking the tree would then meet that link twice.
+  std::map<std::string, std::string> parent_joint;
+  for (const auto& [jname, jp] : urdf_model->joints_) {
+    if (!jp) continue;
+    const auto [it, fresh] = parent_joint.emplace(jp->child_link_name, jname);
+    if (!fresh) {
+      throw ModelError(src + ": link '" + jp->child_link_name + "' is the child of two joints ('" + it->second +
+                       "' and '" + jname + "'): the joints form a loop, a URDF must be a tree");
+    }
+  }
 
   UrdfResult out;
   ModelBuilder b(urdf_model->getName());
