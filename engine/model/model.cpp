@@ -76,7 +76,7 @@ void ModelBuilder::validateInertia(const Inertia& I, const std::string& what) {
   if (I.m < 0.0) throw ModelError(what + ": negative mass " + num(I.m));
   if (I.m > 1e9) throw ModelError(what + ": absurd mass " + num(I.m) + " kg");
   if (!I.c.allFinite()) throw ModelError(what + ": centre of mass is not finite");
-  if (I.c.norm() > 1e6) throw ModelError(what + ": absurd centre of mass offset " + num(I.c.norm()) + " m");
+  if (I.c.stableNorm() > 1e6) throw ModelError(what + ": absurd centre of mass offset " + num(I.c.stableNorm()) + " m");
   if (!I.Ic.allFinite()) throw ModelError(what + ": inertia tensor is not finite");
   const double scale = std::max(1.0, I.Ic.cwiseAbs().maxCoeff());
   if ((I.Ic - I.Ic.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
@@ -152,7 +152,7 @@ Model ModelBuilder::build() const {
     const JointSpec& j = l.joint;
     const std::string jn = "joint '" + j.name + "'";
     if (!finite(j.placement)) throw ModelError(jn + ": origin is not finite");
-    if (j.placement.p.norm() > 1e6) throw ModelError(jn + ": absurd origin offset " + num(j.placement.p.norm()) + " m");
+    if (j.placement.p.stableNorm() > 1e6) throw ModelError(jn + ": absurd origin offset " + num(j.placement.p.stableNorm()) + " m");
     const Mat3 RtR = j.placement.R.transpose() * j.placement.R;
     if ((RtR - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || j.placement.R.determinant() < 0.0)
       throw ModelError(jn + ": origin rotation is not a rotation matrix");
