@@ -148,6 +148,8 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
     console_bridge::restorePreviousOutputHandler();
     errors = collector.errors;
   }
+  // TinyXML's words for a text without any XML element (the file is not empty).
+  if (!urdf_model && trimmed(errors) == "Error document empty.") errors = "not an XML document (no element found)";
   // urdfdom logs some errors and still returns a model: a <mass>, <inertia>
   // or inertial <origin> it cannot parse drops the whole <inertial> (the link
   // would load massless). Any logged error is a failure.
