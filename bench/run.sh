@@ -43,7 +43,11 @@ OUT_DIR="$(cd "$OUT_DIR" && pwd)"
   echo "mhz: $(grep -m1 'cpu MHz' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
   echo "cores: $(nproc)"
   echo "compiler: $(c++ --version | head -n1)"
-  echo "flags: $(grep -E '^CMAKE_CXX_FLAGS_RELEASE' "$BUILD_DIR/CMakeCache.txt" | cut -d= -f2-) -ffp-contract=off -fno-fast-math"
+  # The flags actually used for the engine (from the compilation database).
+  echo "flags: $(python3 -c 'import json,sys,shlex
+cmds=[c for c in json.load(open(sys.argv[1])) if c["file"].endswith("engine/algorithms/aba.cpp")]
+args=shlex.split(cmds[0]["command"]) if cmds else []
+print(" ".join(a for a in args[1:] if a.startswith(("-O","-f","-m","-D","-g","-std"))))' "$BUILD_DIR/compile_commands.json" 2>/dev/null || echo unknown)"
   echo "kernel: $(uname -sr)"
   echo "load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "reps: $REPS  min_time: ${MIN_TIME}s  interleaved repetitions"

@@ -109,6 +109,9 @@ def robot_tables(med, cv, counters, out):
         robots.setdefault(robot, {})[algo] = (ns, cv.get(name), counters.get(name, {}))
     if not robots:
         return
+    # Robots with published reference numbers first, then alphabetical.
+    order = {r: i for i, r in enumerate(REFERENCE)}
+    robots = OrderedDict(sorted(robots.items(), key=lambda kv: (order.get(kv[0], len(order)), kv[0])))
     algos = [a for a in ROBOT_ALGOS if any(a in r for r in robots.values())]
     algos += sorted({a for r in robots.values() for a in r} - set(algos))
     out.append("| robot | nv | " + " | ".join(ROBOT_ALGO_TITLES.get(a, a) for a in algos) + " |")
