@@ -1,6 +1,8 @@
 #include "robots/urdf/urdf_loader.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -192,9 +194,12 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
 
 UrdfResult loadUrdfFile(const std::string& path, const UrdfOptions& options) {
   std::error_code ec;
+  if (!std::filesystem::exists(path, ec) && !ec) throw ModelError(path + ": cannot open file: no such file");
   if (std::filesystem::is_directory(path, ec)) throw ModelError(path + ": is a directory, not a URDF file");
+  // A FIFO or a device would block or never end: only regular files.
+  if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(path + ": not a regular file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path + ": cannot open file");
+  if (!in) throw ModelError(path + ": cannot open file: " + std::strerror(errno));
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw ModelError(path + ": cannot read file");
