@@ -1,0 +1,303 @@
+// Bad files and bad input: `fulcrum` must print exactly one stderr line that
+// names the file and the culprit, and exit 1 (bad input) or 2 (bad command
+// line), never crash or hang. The URDF cases are also checked at the loader
+// level (fulcrum::robots::loadUrdfFile throws ModelError). Fixtures: tests/data/bad/.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_run.h"
+#include "robots/urdf/urdf_loader.h"
+#include "test_util.h"
+
+namespace fulcrum::test {
+namespace {
+
+const std::string kPendulum = testData("cli/pendulum.urdf");
+const std::string kGoodStates = testData("cli/good_states.json");
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool containsNoCase(const std::string& hay, const std::string& needle) {
+  return lower(hay).find(lower(needle)) != std::string::npos;
+}
+
+// The run failed cleanly: exit `status`, nothing on stdout, one stderr line
+// naming `file` (when given) and every culprit.
+void expectOneLineError(const CliRun& r, int status, const std::string& file, const std::vector<std::string>& culprits) {
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "; stderr: " << r.err;
+  EXPECT_EQ(r.status, status) << r.err;
+  EXPECT_EQ(r.out, "");
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line:\n" << r.err;
+  EXPECT_EQ(r.err.back(), '\n');
+  EXPECT_EQ(r.err.rfind("fulcrum: error: ", 0), 0u) << r.err;
+  if (!file.empty()) {
+    EXPECT_NE(r.err.find(file), std::string::npos) << "file not named: " << r.err;
+  }
+  for (const std::string& c : culprits) EXPECT_TRUE(containsNoCase(r.err, c)) << "'" << c << "' not in: " << r.err;
+}
+
+// ---------------------------------------------------------------------------
+// URDF files
+
+struct UrdfCase {
+  std::string file;  // in tests/data/bad
+  std::vector<std::string> culprits;
+};
+
+std::ostream& operator<<(std::ostream& o, const UrdfCase& c) { return o << c.file; }
+
+const std::vector<UrdfCase> kUrdfCases = {
+    {"empty.urdf", {"empty"}},
+    {"truncated.urdf", {"invalid URDF", "error reading"}},
+    {"not_xml.urdf", {"not an XML document"}},
+    {"binary.urdf", {"not an XML document"}},
+    {"not_urdf.urdf", {"'robot' element"}},
+    {"unknown_joint_type.urdf", {"elbow", "hinge"}},
+    {"planar_joint.urdf", {"shoulder", "planar"}},
+    {"missing_parent_link.urdf", {"wrist", "parent link [forearm]"}},
+    {"missing_child_link.urdf", {"wrist", "child link [gripper]"}},
+    {"missing_limits.urdf", {"shoulder", "limits"}},
+    {"cycle.urdf", {"link 'upper'", "'hip'", "'loop'", "loop"}},
+    {"cycle_no_root.urdf", {"no root link"}},
+    {"several_roots.urdf", {"two root links", "base", "stray"}},
+    {"duplicate_link.urdf", {"link 'arm'", "not unique"}},
+    {"duplicate_joint.urdf", {"joint 'shoulder'", "not unique"}},
+    {"negative_mass.urdf", {"link 'arm'", "negative mass -2"}},
+    {"nan_mass.urdf", {"[arm]", "mass [nan]"}},
+    {"inf_mass.urdf", {"[arm]", "mass [inf]"}},
+    {"mass_absurd.urdf", {"link 'arm'", "absurd mass"}},
+    {"inertia_nan.urdf", {"[arm]", "iyy"}},
+    {"inertia_not_pd.urdf", {"link 'arm'", "not positive semi-definite", "-0.01"}},
+    {"inertia_triangle.urdf", {"link 'arm'", "triangle inequality"}},
+    {"inertial_origin_nan.urdf", {"[arm]", "[nan]"}},
+    {"zero_axis.urdf", {"joint 'shoulder'", "zero-length axis"}},
+    {"axis_nan.urdf", {"joint [shoulder]", "axis", "[nan]"}},
+    {"limits_inverted.urdf", {"joint 'shoulder'", "lower limit 1 exceeds upper limit -1"}},
+    {"origin_nan.urdf", {"joint [shoulder]", "origin", "[nan]"}},
+    {"origin_rpy_nan.urdf", {"joint [shoulder]", "origin", "[nan]"}},
+    {"origin_inf.urdf", {"joint [shoulder]", "origin", "[inf]"}},
+    {"origin_absurd.urdf", {"joint 'shoulder'", "absurd origin offset 1000000000 m"}},
+    {"origin_huge.urdf", {"joint 'shoulder'", "absurd origin offset 1.0000000000000001e+300 m"}},
+};
+
+class BadUrdf : public ::testing::TestWithParam<UrdfCase> {};
+
+TEST_P(BadUrdf, InfoPrintsOneLineNamingFileAndCulprit) {
+  const std::string path = testData("bad/" + GetParam().file);
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  expectOneLineError(runCli({"info", path}), 1, path, GetParam().culprits);
+  expectOneLineError(runCli({"info", path, "--floating", "--json"}), 1, path, GetParam().culprits);
+}
+
+TEST_P(BadUrdf, DynamicsPrintsTheSameLine) {
+  const std::string path = testData("bad/" + GetParam().file);
+  const CliRun info = runCli({"info", path});
+  const CliRun dyn = runCli({"dynamics", path, "--input", kGoodStates});
+  expectOneLineError(dyn, 1, path, GetParam().culprits);
+  EXPECT_EQ(dyn.err, info.err);
+}
+
+TEST_P(BadUrdf, LoaderThrowsModelErrorNamingFileAndCulprit) {
+  const std::string path = testData("bad/" + GetParam().file);
+  for (const bool floating : {false, true}) {
+    try {
+      robots::loadUrdfFile(path, robots::UrdfOptions{floating});
+      ADD_FAILURE() << path << " loaded";
+    } catch (const ModelError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+      for (const std::string& c : GetParam().culprits) EXPECT_TRUE(containsNoCase(what, c)) << c << " not in: " << what;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, BadUrdf, ::testing::ValuesIn(kUrdfCases),
+                         [](const ::testing::TestParamInfo<UrdfCase>& info) {
+                           std::string n = info.param.file.substr(0, info.param.file.find('.'));
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST(BadUrdfFile, NonexistentFile) {
+  const std::string path = testData("bad/no_such_robot.urdf");
+  ASSERT_FALSE(std::filesystem::exists(path));
+  expectOneLineError(runCli({"info", path}), 1, path, {"no such file"});
+  try {
+    robots::loadUrdfFile(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open file: no such file");
+  }
+}
+
+TEST(BadUrdfFile, DirectoryInsteadOfFile) {
+  const std::string dir = scratchFile("robot_dir.urdf");
+  std::filesystem::create_directories(dir);
+  expectOneLineError(runCli({"info", dir}), 1, dir, {"directory"});
+  EXPECT_THROW(robots::loadUrdfFile(dir), ModelError);
+}
+
+TEST(BadUrdfFile, FifoIsRefusedWithoutBlocking) {
+  const std::string fifo = scratchFile("robot.fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectOneLineError(runCli({"info", fifo}, 20), 1, fifo, {"not a regular file"});
+  try {
+    robots::loadUrdfFile(fifo);
+    ADD_FAILURE() << "loaded";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(fifo);
+}
+
+TEST(BadUrdfFile, UnreadableFile) {
+  const std::string path = writeScratch("locked.urdf", readWhole(kPendulum));
+  ASSERT_EQ(::chmod(path.c_str(), 0), 0);
+  if (::access(path.c_str(), R_OK) == 0) {
+    std::filesystem::remove(path);
+    GTEST_SKIP() << "running with permission to read a mode-000 file (root)";
+  }
+  expectOneLineError(runCli({"info", path}), 1, path, {"permission denied"});
+  try {
+    robots::loadUrdfFile(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("ermission denied"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+// ---------------------------------------------------------------------------
+// dynamics input files (model: tests/data/cli/pendulum.urdf, joint "hinge")
+
+struct InputCase {
+  std::string file;  // in tests/data/bad
+  bool floating;
+  std::vector<std::string> culprits;
+};
+
+std::ostream& operator<<(std::ostream& o, const InputCase& c) { return o << c.file; }
+
+const std::vector<InputCase> kInputCases = {
+    {"empty.json", false, {"empty"}},
+    {"malformed.json", false, {"invalid JSON", "line 3, column 1", "unexpected end of input"}},
+    {"state_nan_literal.json", false, {"invalid JSON", "line 1, column 30", "invalid literal"}},
+    {"not_object.json", false, {"expected a JSON object", "array"}},
+    {"unknown_top_key.json", false, {"unknown key 'sample'"}},
+    {"samples_missing.json", false, {"missing 'samples'"}},
+    {"samples_not_array.json", false, {"samples:", "expected an array", "object"}},
+    {"sample_not_object.json", false, {"samples[1]:", "expected an object", "42"}},
+    {"sample_unknown_key.json", false, {"samples[0]:", "unknown key 'qdd'"}},
+    {"gravity_length.json", false, {"gravity:", "expected 3 numbers, got 2"}},
+    {"gravity_string.json", false, {"gravity:", "string", "earth"}},
+    {"state_null.json", false, {"samples[0].q.hinge:", "null"}},
+    {"state_inf.json", false, {"samples[1].v.hinge:", "-1e999", "not finite"}},
+    {"state_absurd.json", false, {"samples[2].tau.hinge:", "absurd value 3e+07"}},
+    {"state_string.json", false, {"samples[0].q.hinge:", "expected a number", "string"}},
+    {"state_boolean.json", false, {"samples[0].v.hinge:", "expected a number", "boolean"}},
+    {"missing_q.json", false, {"samples[0]:", "missing 'q'"}},
+    {"q_not_object.json", false, {"samples[0].q:", "expected an object", "array"}},
+    {"missing_q_joint.json", false, {"samples[0].q:", "missing joint 'hinge'"}},
+    {"missing_v_joint.json", false, {"samples[0].v:", "missing joint 'hinge'"}},
+    {"missing_tau_joint.json", false, {"samples[1].tau:", "missing joint 'hinge'"}},
+    {"unknown_joint.json", false, {"samples[0].q:", "unknown joint 'elbow'"}},
+    {"base_without_floating.json", false, {"samples[0].base:", "fixed base", "--floating"}},
+    {"base_missing.json", true, {"samples[0]:", "missing 'base'", "--floating"}},
+    {"base_missing_field.json", true, {"samples[0].base:", "missing 'angular_velocity'"}},
+    {"base_position_string.json", true, {"samples[0].base.position:", "expected an array of 3 numbers", "string"}},
+    {"base_velocity_null.json", true, {"samples[0].base.linear_velocity[1]:", "null"}},
+    {"base_absurd_position.json", true, {"samples[0].base.position[2]:", "absurd value 2e+06"}},
+    {"quaternion_norm.json", true, {"samples[0].base.quaternion_wxyz:", "norm 1.00004999875", "not 1"}},
+    {"quaternion_zero.json", true, {"samples[0].base.quaternion_wxyz:", "norm 0 "}},
+    {"quaternion_length.json", true, {"samples[0].base.quaternion_wxyz:", "expected 4 numbers, got 3"}},
+};
+
+class BadInput : public ::testing::TestWithParam<InputCase> {};
+
+TEST_P(BadInput, DynamicsPrintsOneLineNamingFileAndCulprit) {
+  const InputCase& c = GetParam();
+  const std::string path = testData("bad/" + c.file);
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  std::vector<std::string> args{"dynamics", kPendulum, "--input", path};
+  if (c.floating) args.push_back("--floating");
+  expectOneLineError(runCli(args), 1, path, c.culprits);
+  // Nothing is written to --output when the input is bad.
+  const std::string out = scratchFile("never.json");
+  args.insert(args.end(), {"--output", out});
+  expectOneLineError(runCli(args), 1, path, c.culprits);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, BadInput, ::testing::ValuesIn(kInputCases),
+                         [](const ::testing::TestParamInfo<InputCase>& info) {
+                           std::string n = info.param.file.substr(0, info.param.file.find('.'));
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST(BadInputFile, TheGoodStatesFileIsGood) {
+  // The counterpart of every case above: the same model and a valid input pass.
+  const CliRun r = runCli({"dynamics", kPendulum, "--input", kGoodStates});
+  ASSERT_TRUE(r.exited);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("\"hinge\""), std::string::npos);
+}
+
+TEST(BadInputFile, NonexistentInput) {
+  const std::string path = testData("bad/no_such_states.json");
+  expectOneLineError(runCli({"dynamics", kPendulum, "--input", path}), 1, path, {"cannot open input file", "no such file"});
+}
+
+TEST(BadInputFile, UnwritableOutput) {
+  const std::string out = scratchFile("missing_dir") + "/out.json";
+  expectOneLineError(runCli({"dynamics", kPendulum, "--input", kGoodStates, "--output", out}), 1, out,
+                     {"cannot write output file", "no such file"});
+}
+
+// ---------------------------------------------------------------------------
+// command line (exit 2)
+
+struct UsageCase {
+  std::vector<std::string> args;
+  std::vector<std::string> culprits;
+};
+
+TEST(BadUsage, CommandLineErrorsExitTwoWithOneLine) {
+  const std::vector<UsageCase> cases = {
+      {{}, {"subcommand is required"}},
+      {{"dynamic", kPendulum}, {"dynamic"}},
+      {{"dynamics", kPendulum}, {"--input", "required"}},
+      {{"dynamics", "--input", kGoodStates}, {"model", "required"}},
+      {{"dynamics", kPendulum, "--input"}, {"--input"}},
+      {{"info"}, {"model", "required"}},
+      {{"info", kPendulum, "--flaoting"}, {"--flaoting"}},
+      {{"info", kPendulum, "extra.urdf"}, {"extra.urdf"}},
+      {{"dynamics", kPendulum, "--input", kGoodStates, "--input", kGoodStates}, {"--input"}},
+      {{"demo", "now"}, {"now"}},
+  };
+  for (const UsageCase& c : cases) {
+    std::string line;
+    for (const std::string& a : c.args) line += " " + a;
+    SCOPED_TRACE("fulcrum" + line);
+    expectOneLineError(runCli(c.args), 2, "", c.culprits);
+  }
+}
+
+}  // namespace
+}  // namespace fulcrum::test
