@@ -13,16 +13,39 @@
 
 namespace fulcrum::detail {
 
-// Joint placement and world pose only (no velocity).
-inline void poseStep(const Model& m, Data& d, int i, const VecX& q) {
-  const int p = m.parent[i];
+// a x e_k.
+inline Vec3 crossAxis(const Vec3& a, int k) {
+  switch (k) {
+    case 0: return Vec3(0.0, a.z(), -a.y());
+    case 1: return Vec3(-a.z(), 0.0, a.x());
+    default: return Vec3(a.y(), -a.x(), 0.0);
+  }
+}
+
+// out = A * Rot(e_k, angle), given s = sin(angle), c = cos(angle): only two
+// columns mix (12 multiplications instead of a 3x3 product).
+inline void rotateColumns(const Mat3& A, int k, double s, double c, Mat3& out) {
+  const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+  out.col(k) = A.col(k);
+  out.col(k1) = c * A.col(k1) + s * A.col(k2);
+  out.col(k2) = c * A.col(k2) - s * A.col(k1);
+}
+
+// Pose of body i in its parent body frame: Xtree * XJ(q).
+inline Transform localPose(const Model& m, int i, const VecX& q) {
   const Transform& Xt = m.Xtree[i];
-  Transform X;  // body pose in the parent body frame
+  Transform X;
   switch (m.jtype[i]) {
     case JointType::Revolute:
     case JointType::Continuous: {
       const double qi = q[m.q_idx[i]];
-      X.R.noalias() = Xt.R * axisAngle(m.axis[i], std::sin(qi), std::cos(qi));
+      const double s = std::sin(qi), c = std::cos(qi);
+      const int k = m.axis_index[i];
+      if (k >= 0) {
+        rotateColumns(Xt.R, k, m.axis_sign[i] * s, c, X.R);
+      } else {
+        X.R.noalias() = Xt.R * axisAngle(m.axis[i], s, c);
+      }
       X.p = Xt.p;
       break;
     }
@@ -40,23 +63,53 @@ inline void poseStep(const Model& m, Data& d, int i, const VecX& q) {
     }
     case JointType::Fixed: break;
   }
-  if (p < 0) {
-    d.oMi[i] = X;
-  } else {
+  return X;
+}
+
+// World pose oMi and world motion subspace S of body i (parent pose in data).
+inline void poseStep(const Model& m, Data& d, int i, const VecX& q) {
+  const int p = m.parent[i];
+  Transform& O = d.oMi[i];
+  const int k = m.axis_index[i];
+  const bool revolute = m.jtype[i] == JointType::Revolute || m.jtype[i] == JointType::Continuous;
+  if (revolute && k >= 0 && p >= 0) {
+    // Fast path: oMi.R = (oMp.R Xtree.R) Rot(e_k, q).
     const Transform& P = d.oMi[p];
-    d.oMi[i].R.noalias() = P.R * X.R;
-    d.oMi[i].p.noalias() = P.R * X.p;
-    d.oMi[i].p += P.p;
+    const Transform& Xt = m.Xtree[i];
+    const double qi = q[m.q_idx[i]];
+    const double s = std::sin(qi), c = std::cos(qi);
+    if (m.xtree_rot_identity[i]) {
+      rotateColumns(P.R, k, m.axis_sign[i] * s, c, O.R);
+    } else {
+      Mat3 A;
+      A.noalias() = P.R * Xt.R;
+      rotateColumns(A, k, m.axis_sign[i] * s, c, O.R);
+    }
+    O.p.noalias() = P.R * Xt.p;
+    O.p += P.p;
+  } else {
+    const Transform X = localPose(m, i, q);
+    if (p < 0) {
+      O = X;
+    } else {
+      const Transform& P = d.oMi[p];
+      O.R.noalias() = P.R * X.R;
+      O.p.noalias() = P.R * X.p;
+      O.p += P.p;
+    }
   }
-  const Transform& O = d.oMi[i];
   switch (m.jtype[i]) {
     case JointType::Revolute:
     case JointType::Continuous: {
-      const Vec3 w = O.R * m.axis[i];
-      d.S[i] = Motion(w, O.p.cross(w));
+      const Vec3 w = k >= 0 ? Vec3(m.axis_sign[i] * O.R.col(k)) : Vec3(O.R * m.axis[i]);
+      d.S[i].m.head<3>() = w;
+      d.S[i].m.tail<3>() = O.p.cross(w);
       break;
     }
-    case JointType::Prismatic: d.S[i] = Motion(Vec3::Zero(), O.R * m.axis[i]); break;
+    case JointType::Prismatic:
+      d.S[i].m.head<3>().setZero();
+      d.S[i].m.tail<3>().noalias() = O.R * m.axis[i];
+      break;
     case JointType::Free: d.S0 = O.toMotionMatrix(); break;
     case JointType::Fixed: break;
   }
@@ -67,15 +120,23 @@ inline Vec3 inertiaStep(const Model& m, Data& d, int i) {
   const Inertia& Ib = m.inertia[i];
   const Transform& O = d.oMi[i];
   const Vec3 c = O.actPoint(Ib.c);
-  Mat3 Ic;
-  Ic.noalias() = O.R * Ib.Ic * O.R.transpose();
-  const Mat3 C = skew(c);
+  const double mass = Ib.m;
+  const Vec3 mc = mass * c;
+  Mat3 T;
+  T.noalias() = O.R * Ib.Ic;
   Mat6& I = d.oI[i];
-  I.topLeftCorner<3, 3>().noalias() = Ic - Ib.m * C * C;
-  I.topRightCorner<3, 3>() = Ib.m * C;
-  I.bottomLeftCorner<3, 3>() = -Ib.m * C;
-  I.bottomRightCorner<3, 3>() = Ib.m * Mat3::Identity();
-  return Ib.m * c;
+  // Rotational inertia about the world origin: R Ic R^T + m (|c|^2 1 - c c^T).
+  I.topLeftCorner<3, 3>().noalias() = T * O.R.transpose();
+  I.topLeftCorner<3, 3>().noalias() -= mc * c.transpose();
+  I.topLeftCorner<3, 3>().diagonal().array() += mc.dot(c);
+  // m [c]x and its transpose.
+  I(0, 3) = 0.0;     I(0, 4) = -mc.z(); I(0, 5) = mc.y();
+  I(1, 3) = mc.z();  I(1, 4) = 0.0;     I(1, 5) = -mc.x();
+  I(2, 3) = -mc.y(); I(2, 4) = mc.x();  I(2, 5) = 0.0;
+  I.bottomLeftCorner<3, 3>() = I.topRightCorner<3, 3>().transpose();
+  I.bottomRightCorner<3, 3>().setZero();
+  I(3, 3) = I(4, 4) = I(5, 5) = mass;
+  return mc;
 }
 
 // Velocity, velocity-product acceleration and momentum of body i.

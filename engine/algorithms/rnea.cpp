@@ -6,60 +6,104 @@ namespace fulcrum {
 
 namespace {
 
-// mode: 0 full, 1 zero acceleration, 2 gravity only (zero v and a).
+// Body-coordinate RNEA (RBDA Table 5.1): no world inertias are formed, the body
+// inertias are constant. The centroidal sums are accumulated in the backward
+// pass (subtree momentum and first mass moment, transformed to the parent),
+// so they come with no extra traversal.
 const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, const VecX* a,
                      const std::vector<Force>* fext) {
-  const Motion ag = detail::gravityMotion(m);
-  Vec3 mc = Vec3::Zero();
-  Force hO;
-  // Forward pass: kinematics, accelerations (with the fictitious -g), body forces.
+  const Vec3 g = m.gravity;
   for (int i = 0; i < m.nb; ++i) {
-    detail::poseStep(m, d, i, q);
-    mc += detail::inertiaStep(m, d, i);
+    const Transform X = detail::localPose(m, i, q);
+    d.liMi[i] = X;
     const int p = m.parent[i];
-    const bool free = m.jtype[i] == JointType::Free;
-    Motion ai;
-    if (v) {
-      detail::velocityStep(m, d, i, *v);
-      hO += d.h[i];
-      ai = d.c[i];
+    if (fext) d.oMi[i] = p < 0 ? X : d.oMi[p] * X;
+    const int k = m.v_idx[i];
+    Motion& vi = d.vl[i];
+    Motion& ai = d.al[i];
+    // Parent acceleration (minus gravity) seen in this body's frame.
+    if (p < 0) {
+      ai = Motion(Vec3::Zero(), X.R.transpose() * (-g));
     } else {
-      d.v[i] = Motion::Zero();
-      d.c[i] = Motion::Zero();
-      d.h[i] = Force::Zero();
+      ai = X.actInv(d.al[p]);
     }
-    if (a) {
-      if (free) {
-        ai.m.noalias() += d.S0 * a->segment<6>(m.v_idx[i]);
+    if (m.jtype[i] == JointType::Free) {
+      vi = v ? Motion(Vec6(v->segment<6>(k))) : Motion::Zero();
+      if (a) ai.m += a->segment<6>(k);
+    } else {
+      const bool prismatic = m.jtype[i] == JointType::Prismatic;
+      const int ax = m.axis_index[i];
+      if (v) {
+        const double qd = (*v)[k];
+        vi = p < 0 ? Motion::Zero() : X.actInv(d.vl[p]);
+        if (prismatic) {
+          const Vec3 vJ = m.axis[i] * qd;
+          // v x [0; vJ] = [0; w x vJ]
+          ai.m.tail<3>() += vi.ang().cross(vJ);
+          vi.m.tail<3>() += vJ;
+        } else if (ax >= 0) {
+          // v x [s e_k qd; 0] = [w x e_k; vlin x e_k] s qd, with cheap axis crosses.
+          const double sq = m.axis_sign[i] * qd;
+          ai.m.head<3>() += sq * detail::crossAxis(vi.ang(), ax);
+          ai.m.tail<3>() += sq * detail::crossAxis(vi.lin(), ax);
+          vi.m[ax] += sq;
+        } else {
+          const Vec3 wJ = m.axis[i] * qd;
+          ai.m.head<3>() += vi.ang().cross(wJ);
+          ai.m.tail<3>() += vi.lin().cross(wJ);
+          vi.m.head<3>() += wJ;
+        }
       } else {
-        ai += d.S[i] * (*a)[m.v_idx[i]];
+        vi = Motion::Zero();
+      }
+      if (a) {
+        if (prismatic) {
+          ai.m.tail<3>() += m.axis[i] * (*a)[k];
+        } else {
+          ai.m.head<3>() += m.axis[i] * (*a)[k];
+        }
       }
     }
-    ai += p < 0 ? Motion(Vec6(-ag.m)) : d.a[p];
-    d.a[i] = ai;
-    d.f[i].m.noalias() = d.oI[i] * ai.m;
-    if (v) d.f[i] += cross(d.v[i], d.h[i]);
-    if (fext) d.f[i] -= (*fext)[i];
+    const Mat6& I = m.inertia_matrix[i];
+    Force& fi = d.f[i];
+    fi.m.noalias() = I * ai.m;
+    if (v) {
+      Force& h = d.hs[i];
+      h.m.noalias() = I * vi.m;
+      fi += cross(vi, h);
+    }
+    if (fext) fi -= d.oMi[i].actInv((*fext)[i]);
+    d.mcs[i] = m.inertia[i].m * m.inertia[i].c;
+  }
+  Vec3 mc = Vec3::Zero();
+  Force hO;
+  for (int i = m.nb - 1; i >= 0; --i) {
+    const int k = m.v_idx[i];
+    const Force& fi = d.f[i];
+    if (m.jtype[i] == JointType::Free) {
+      d.tau.segment<6>(k) = fi.m;  // already in root coordinates
+    } else {
+      double t = m.jtype[i] == JointType::Prismatic ? m.axis[i].dot(fi.lin()) : m.axis[i].dot(fi.ang());
+      if (a) t += m.armature[k] * (*a)[k];
+      if (v) t += m.damping[k] * (*v)[k];
+      d.tau[k] = t;
+    }
+    const Transform& X = d.liMi[i];
+    const Vec3 mc_parent = X.R * d.mcs[i] + m.subtree_mass[i] * X.p;
+    const int p = m.parent[i];
+    if (p >= 0) {
+      d.f[p] += X.act(fi);
+      d.mcs[p] += mc_parent;
+      if (v) d.hs[p] += X.act(d.hs[i]);
+    } else {
+      mc += mc_parent;
+      if (v) hO += X.act(d.hs[i]);
+    }
   }
   if (v) {
     detail::finishCentroidal(m, d, mc, hO);
   } else {
     detail::finishCom(m, d, mc);
-  }
-  // Backward pass: project on the joint axes, accumulate into the parents.
-  for (int i = m.nb - 1; i >= 0; --i) {
-    const int k = m.v_idx[i];
-    if (m.jtype[i] == JointType::Free) {
-      // Root-frame wrench: S0^T f expresses the world force in the root frame.
-      d.tau.segment<6>(k).noalias() = d.S0.transpose() * d.f[i].m;
-    } else {
-      double t = dot(d.f[i], d.S[i]);
-      if (a) t += m.armature[k] * (*a)[k];
-      if (v) t += m.damping[k] * (*v)[k];
-      d.tau[k] = t;
-    }
-    const int p = m.parent[i];
-    if (p >= 0) d.f[p] += d.f[i];
   }
   return d.tau;
 }

@@ -29,9 +29,16 @@ struct Data {
   std::vector<Mat6> oI;         // [nb] body spatial inertia (world, about origin)
   std::vector<Transform> oMf;   // [nframes] world pose of each frame
 
+  // --- body-frame quantities (rnea works in body coordinates) ---------------
+  std::vector<Transform> liMi;  // [nb] pose of body i in its parent (world for roots)
+  std::vector<Motion> vl;       // [nb] body velocity, body coordinates
+  std::vector<Motion> al;       // [nb] body acceleration minus gravity, body coordinates
+  std::vector<Force> hs;        // [nb] momentum of the subtree of i, body coordinates
+  std::vector<Vec3> mcs;        // [nb] sum m r_com over the subtree of i, body coordinates
+
   // --- dynamics workspaces ----------------------------------------------------
   std::vector<Force> h;         // [nb] body momentum oI v
-  std::vector<Force> f;         // [nb] RNEA body forces / ABA bias forces pA
+  std::vector<Force> f;         // [nb] RNEA body forces (body coordinates) / ABA bias forces pA (world)
   std::vector<Mat6> IA;         // [nb] articulated (ABA) or composite (CRBA) inertias
   std::vector<Vec6> U;          // [nb] IA S
   std::vector<double> D;        // [nb] S^T IA S + armature

@@ -289,6 +289,25 @@ Model ModelBuilder::build() const {
   for (const ExtraFrame& f : extra_frames_)
     m.frames.push_back({f.name, link_body[f.link], link_in_body[f.link] * f.placement, Frame::Kind::Extra});
 
+  m.axis_index.assign(m.nb, -1);
+  m.axis_sign.assign(m.nb, 1.0);
+  m.xtree_rot_identity.assign(m.nb, false);
+  m.subtree_mass.assign(m.nb, 0.0);
+  for (int b = 0; b < m.nb; ++b) {
+    for (int k = 0; k < 3; ++k) {
+      // Exactly +-e_k after normalisation (the other components are exactly zero).
+      if (m.axis[b][(k + 1) % 3] == 0.0 && m.axis[b][(k + 2) % 3] == 0.0 && m.axis[b][k] != 0.0) {
+        m.axis_index[b] = k;
+        m.axis_sign[b] = m.axis[b][k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    m.xtree_rot_identity[b] = m.Xtree[b].R == Mat3::Identity();
+    m.subtree_mass[b] = m.inertia[b].m;
+    m.inertia_matrix.push_back(m.inertia[b].matrix());
+  }
+  for (int b = m.nb - 1; b >= 0; --b)
+    if (m.parent[b] >= 0) m.subtree_mass[m.parent[b]] += m.subtree_mass[b];
+
   m.total_mass = m.world_inertia.m;
   for (int b = 0; b < m.nb; ++b) m.total_mass += m.inertia[b].m;
 

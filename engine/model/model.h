@@ -69,6 +69,13 @@ struct Model {
   std::vector<int> v_idx;           // first index in v
   std::vector<int> subtree_end;     // bodies i..subtree_end[i]-1 form i's subtree
   std::vector<std::string> body_names;  // name of the link that defines the body
+  // Derived, for fast joint dispatch: axis is +-e_k (axis_index k in 0..2, sign
+  // axis_sign) or general (axis_index -1); Xtree[i].R is exactly identity.
+  std::vector<int> axis_index;
+  std::vector<double> axis_sign;
+  std::vector<bool> xtree_rot_identity;
+  std::vector<double> subtree_mass;     // mass of body i and its descendants
+  std::vector<Mat6> inertia_matrix;     // inertia[i] as a 6x6 matrix (body frame)
 
   // --- per named joint [njoints], engine order (= v order after the base) --
   std::vector<std::string> joint_names;

@@ -35,7 +35,10 @@ struct Motion {
   Vec6 m = Vec6::Zero();
   Motion() = default;
   explicit Motion(const Vec6& x) : m(x) {}
-  Motion(const Vec3& w, const Vec3& v) { m << w, v; }
+  Motion(const Vec3& w, const Vec3& v) {
+    m.head<3>() = w;
+    m.tail<3>() = v;
+  }
   auto ang() { return m.head<3>(); }
   auto lin() { return m.tail<3>(); }
   auto ang() const { return m.head<3>(); }
@@ -53,7 +56,10 @@ struct Force {
   Vec6 m = Vec6::Zero();
   Force() = default;
   explicit Force(const Vec6& x) : m(x) {}
-  Force(const Vec3& n, const Vec3& f) { m << n, f; }
+  Force(const Vec3& n, const Vec3& f) {
+    m.head<3>() = n;
+    m.tail<3>() = f;
+  }
   auto ang() { return m.head<3>(); }
   auto lin() { return m.tail<3>(); }
   auto ang() const { return m.head<3>(); }
