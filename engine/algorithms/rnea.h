@@ -6,7 +6,10 @@
 // the world origin (see forceAtPoint). For a floating base, tau[0:6] is the
 // wrench the free-flyer would need, expressed in the root frame (zero when a
 // is the true acceleration).
-// Writes: data.tau, data.f and everything forwardKinematics(q, v, a) writes.
+// Works in body coordinates (constant body inertias). Writes: data.tau,
+// data.liMi, data.vl, data.al, data.f (body coordinates), data.hs, data.mcs,
+// and the in-pass centroidal quantities data.com (and, with v, data.vcom,
+// data.hO, data.hg). data.oMi is written only when fext is given.
 #pragma once
 
 #include <vector>
