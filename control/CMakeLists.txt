@@ -1,1 +1,1 @@
-# filled below
+# Controllers (contact torque, balance) are added by the control milestone.
