@@ -259,13 +259,18 @@ const char* kToyUrdf = R"(<?xml version="1.0"?>
 </robot>
 )";
 
-std::string writeToy() {
-  // One file per process: ctest may run the tests of this binary in parallel.
-  const auto p = std::filesystem::temp_directory_path() /
-                 ("fulcrum_oracle_toy_" + std::to_string(::getpid()) + ".urdf");
-  std::ofstream(p) << kToyUrdf;
-  return p.string();
-}
+// The toy URDF in a temporary file, removed again at scope exit. One file per
+// process: ctest may run the tests of this binary in parallel.
+struct ToyFile {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("fulcrum_oracle_toy_" + std::to_string(::getpid()) + ".urdf");
+  ToyFile() { std::ofstream(path) << kToyUrdf; }
+  ~ToyFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+  std::string str() const { return path.string(); }
+};
 
 TEST(OracleMujocoAdapter, PreparedUrdfDropsGeometryAndAddsCompilerOptions) {
   oracle::MujocoUrdfOptions opt;
@@ -304,7 +309,8 @@ TEST(OracleMujocoAdapter, MujocoRefusesMasslessMovingLink) {
 }
 
 TEST(OracleMujocoAdapter, ToyFreeJointMapsToFulcrumBase) {
-  const std::string path = writeToy();
+  const ToyFile toy;
+  const std::string path = toy.str();
   std::string err;
   auto mj = MujocoModel::loadUrdf(path, true, &err);
   ASSERT_TRUE(mj) << err;
@@ -334,7 +340,8 @@ TEST(OracleMujocoAdapter, ToyFreeJointMapsToFulcrumBase) {
 
 TEST(OracleMujoco, ToyRobotFixed) {
   std::string skip;
-  const Maxima m = compare(writeToy(), false, &skip);
+  const ToyFile toy;
+  const Maxima m = compare(toy.str(), false, &skip);
   ASSERT_TRUE(skip.empty()) << skip;
   report("toy", false, m);
   expectWithinTolerance("toy fixed", m);
@@ -342,7 +349,8 @@ TEST(OracleMujoco, ToyRobotFixed) {
 
 TEST(OracleMujoco, ToyRobotFloating) {
   std::string skip;
-  const Maxima m = compare(writeToy(), true, &skip);
+  const ToyFile toy;
+  const Maxima m = compare(toy.str(), true, &skip);
   ASSERT_TRUE(skip.empty()) << skip;
   report("toy", true, m);
   expectWithinTolerance("toy floating", m);
