@@ -38,17 +38,26 @@ inline std::string shellQuote(const std::string& s) {
   return q + "'";
 }
 
-// A scratch folder for this test process (removed by the OS's tmp cleaning;
-// each file name is unique within the process).
-inline std::filesystem::path scratchDir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("fulcrum_cli_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+// A scratch folder for this test process, removed when the process exits.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() : path(std::filesystem::temp_directory_path() / ("fulcrum_cli_test_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
+
+inline const std::filesystem::path& scratchDir() {
+  static const ScratchDir dir;
+  return dir.path;
 }
 
+// A fresh path in the scratch folder (unique within the process).
 inline std::string scratchFile(const std::string& stem) {
   static std::atomic<int> counter{0};
   return (scratchDir() / (std::to_string(counter++) + "_" + stem)).string();
