@@ -6,6 +6,9 @@ add_library(fulcrum_engine
   algorithms/crba.cpp
   algorithms/aba.cpp
   algorithms/centroidal.cpp
+  sim/ground.cpp
+  sim/contact.cpp
+  sim/world.cpp
 )
 add_library(fulcrum::engine ALIAS fulcrum_engine)
 target_include_directories(fulcrum_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

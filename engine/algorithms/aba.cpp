@@ -4,6 +4,10 @@
 
 namespace fulcrum {
 
+namespace {
+const VecX& abaPasses23(const Model& m, Data& d, const VecX& v, const VecX& tau);
+}  // namespace
+
 const VecX& aba(const Model& m, Data& d, const VecX& q, const VecX& v, const VecX& tau,
                 const std::vector<Force>* fext) {
   // Pass 1 (root to leaves): kinematics, velocities, bias forces pA = v x* I v - fext.
@@ -19,7 +23,22 @@ const VecX& aba(const Model& m, Data& d, const VecX& q, const VecX& v, const Vec
     if (fext) d.f[i] -= (*fext)[i];
   }
   detail::finishCentroidal(m, d, mc, hO);
+  return abaPasses23(m, d, v, tau);
+}
 
+const VecX& abaWithKinematics(const Model& m, Data& d, const VecX& v, const VecX& tau,
+                              const std::vector<Force>* fext) {
+  for (int i = 0; i < m.nb; ++i) {
+    d.IA[i] = d.oI[i];
+    d.f[i] = cross(d.v[i], d.h[i]);
+    if (fext) d.f[i] -= (*fext)[i];
+  }
+  return abaPasses23(m, d, v, tau);
+}
+
+namespace {
+
+const VecX& abaPasses23(const Model& m, Data& d, const VecX& v, const VecX& tau) {
   // Pass 2 (leaves to root): articulated inertias IA and bias forces pA.
   // In world coordinates the parent update is a plain sum.
   for (int i = m.nb - 1; i >= 0; --i) {
@@ -70,5 +89,7 @@ const VecX& aba(const Model& m, Data& d, const VecX& q, const VecX& v, const Vec
   for (int i = 0; i < m.nb; ++i) d.a[i] += ag;
   return d.ddq;
 }
+
+}  // namespace
 
 }  // namespace fulcrum

@@ -19,4 +19,11 @@ namespace fulcrum {
 const VecX& aba(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& tau,
                 const std::vector<Force>* fext = nullptr);
 
+// ABA reusing the kinematics of a preceding forwardKinematics(model, data, q, v)
+// (poses, S, v, c, world inertias and momenta): passes 2 and 3 only. Lets a
+// simulator compute contact forces from the kinematics first with no second
+// traversal. Same result as aba(q, v, tau, fext), bit for bit.
+const VecX& abaWithKinematics(const Model& model, Data& data, const VecX& v, const VecX& tau,
+                              const std::vector<Force>* fext = nullptr);
+
 }  // namespace fulcrum

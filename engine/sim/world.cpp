@@ -1,0 +1,370 @@
+#include "engine/sim/world.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "engine/algorithms/aba.h"
+#include "engine/algorithms/crba.h"
+#include "engine/algorithms/kinematics.h"
+
+namespace fulcrum::sim {
+
+const char* actuatorModeName(ActuatorMode m) {
+  switch (m) {
+    case ActuatorMode::Passive: return "passive";
+    case ActuatorMode::Torque: return "torque";
+    case ActuatorMode::Velocity: return "velocity";
+    case ActuatorMode::Position: return "position";
+  }
+  return "unknown";
+}
+
+const char* integratorName(Integrator i) {
+  switch (i) {
+    case Integrator::SemiImplicitEuler: return "semi_implicit_euler";
+    case Integrator::RK4: return "rk4";
+  }
+  return "unknown";
+}
+
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+namespace {
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+// Name of configuration / velocity entry k.
+std::string qName(const Model& m, int k, bool velocity) {
+  if (m.floating && k < (velocity ? 6 : 7)) {
+    static const char* qn[] = {"base position x", "base position y", "base position z", "base quaternion w",
+                               "base quaternion x", "base quaternion y", "base quaternion z"};
+    static const char* vn[] = {"base angular velocity x", "base angular velocity y", "base angular velocity z",
+                               "base linear velocity x", "base linear velocity y", "base linear velocity z"};
+    return velocity ? vn[k] : qn[k];
+  }
+  for (int j = 0; j < m.njoints; ++j)
+    if ((velocity ? m.jointV(j) : m.jointQ(j)) == k) return "joint '" + m.joint_names[j] + "'";
+  return "index " + std::to_string(k);
+}
+
+}  // namespace
+
+World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<SoleSpec> soles,
+             std::vector<ActuatorSpec> actuators, WorldConfig config, std::vector<std::string> sensor_frames)
+    : model_(std::move(model)),
+      data_(model_),
+      ground_(std::move(ground)),
+      contact_(model_, soles),
+      actuators_(std::move(actuators)),
+      config_(config) {
+  if (!ground_) throw std::invalid_argument("world: no ground");
+  if (!(config_.dt > 0.0) || !std::isfinite(config_.dt) || config_.dt > 0.1)
+    throw std::invalid_argument("world: dt must be in (0, 0.1] s, got " + num(config_.dt));
+  if (config_.control_every < 1) throw std::invalid_argument("world: control_every must be >= 1");
+  if (!(config_.max_velocity > 0.0) || !(config_.max_position > 0.0))
+    throw std::invalid_argument("world: divergence limits must be positive");
+
+  // Actuators: resolve joints, gains and limits.
+  Data d0(model_);
+  crba(model_, d0, model_.neutral());
+  for (size_t a = 0; a < actuators_.size(); ++a) {
+    const ActuatorSpec& s = actuators_[a];
+    const int j = model_.jointIndex(s.joint);
+    if (j < 0) throw ModelError("actuator " + std::to_string(a) + ": unknown joint '" + s.joint + "'");
+    for (size_t b = 0; b < a; ++b)
+      if (actuators_[b].joint == s.joint) throw ModelError("joint '" + s.joint + "' has two actuators");
+    if (!(s.time_constant > 0.0) || !std::isfinite(s.time_constant))
+      throw ModelError("actuator on joint '" + s.joint + "': time_constant must be positive, got " + num(s.time_constant));
+    if (!(s.inertia >= 0.0) || !std::isfinite(s.inertia))
+      throw ModelError("actuator on joint '" + s.joint + "': inertia must be >= 0, got " + num(s.inertia));
+    if (!(s.effort_limit >= 0.0)) throw ModelError("actuator on joint '" + s.joint + "': effort_limit must be >= 0");
+    if (!std::isfinite(s.position_gain) || s.position_gain < 0.0)
+      throw ModelError("actuator on joint '" + s.joint + "': position_gain must be >= 0");
+    const int iv = model_.jointV(j);
+    act_v_.push_back(iv);
+    act_q_.push_back(model_.jointQ(j));
+    const double J = s.inertia > 0.0 ? s.inertia : d0.M(iv, iv);
+    act_gain_.push_back(J / s.time_constant);
+    act_limit_.push_back(s.effort_limit > 0.0 ? s.effort_limit : model_.limits[j].effort);
+  }
+
+  // Force/torque sensor frames, one per sole.
+  for (size_t s = 0; s < contact_.soles().size(); ++s) {
+    const std::string name = s < sensor_frames.size() && !sensor_frames[s].empty() ? sensor_frames[s]
+                                                                                    : contact_.soles()[s].spec.frame;
+    const int f = model_.frameIndex(name);
+    if (f < 0) throw ModelError("sole '" + contact_.soles()[s].spec.name + "': unknown sensor frame '" + name + "'");
+    if (model_.frames[f].body != contact_.soles()[s].body)
+      throw ModelError("sole '" + contact_.soles()[s].spec.name + "': sensor frame '" + name +
+                       "' is not on the sole's body");
+    sensor_frame_.push_back(f);
+  }
+
+  const int nv = model_.nv;
+  state_.q = model_.neutral();
+  state_.v = VecX::Zero(nv);
+  state_.contact.assign(contact_.numPoints(), ContactPointState());
+  state_.commands.value.assign(actuators_.size(), 0.0);
+  state_.commands.rate.assign(actuators_.size(), 0.0);
+  sensors_.q = VecX::Zero(model_.njoints);
+  sensors_.v = VecX::Zero(model_.njoints);
+  sensors_.ft.assign(contact_.soles().size(), ForceTorqueReading());
+  wrenches_.assign(contact_.soles().size(), SoleWrench());
+  fext_.assign(model_.nb, Force::Zero());
+  fuser_.assign(model_.nb, Force::Zero());
+  tau_ = VecX::Zero(nv);
+  for (VecX* x : {&a1_, &a2_, &a3_, &a4_, &v1_, &v2_, &v3_, &v4_, &vavg_}) *x = VecX::Zero(nv);
+  q1_ = state_.q;
+  qtmp_ = state_.q;
+  ctrl_scratch_.reserve(256);
+}
+
+void World::reset(const VecX& q, const VecX& v) {
+  if (q.size() != model_.nq) throw std::invalid_argument("reset: q has size " + std::to_string(q.size()) +
+                                                         ", model '" + model_.name + "' needs " + std::to_string(model_.nq));
+  if (v.size() != model_.nv) throw std::invalid_argument("reset: v has size " + std::to_string(v.size()) +
+                                                         ", model '" + model_.name + "' needs " + std::to_string(model_.nv));
+  for (int k = 0; k < model_.nq; ++k)
+    if (!std::isfinite(q[k])) throw std::invalid_argument("reset: q of " + qName(model_, k, false) + " is not finite");
+  for (int k = 0; k < model_.nv; ++k)
+    if (!std::isfinite(v[k])) throw std::invalid_argument("reset: v of " + qName(model_, k, true) + " is not finite");
+  state_.q = q;
+  if (model_.floating) {
+    const double n = q.segment<4>(3).norm();
+    if (std::abs(n - 1.0) > 1e-6) throw std::invalid_argument("reset: base quaternion norm " + num(n) + " is not 1");
+    state_.q.segment<4>(3) /= n;
+  }
+  state_.v = v;
+  state_.t = 0.0;
+  state_.step = 0;
+  for (ContactPointState& c : state_.contact) c = ContactPointState();
+  std::fill(state_.commands.value.begin(), state_.commands.value.end(), 0.0);
+  std::fill(state_.commands.rate.begin(), state_.commands.rate.end(), 0.0);
+}
+
+void World::applyExternalWrench(int body, const Force& f) {
+  if (body < 0 || body >= model_.nb) throw std::invalid_argument("applyExternalWrench: body index out of range");
+  if (!f.m.allFinite()) throw std::invalid_argument("applyExternalWrench: wrench is not finite");
+  fuser_[body] += f;
+}
+
+void World::integrate(const VecX& q, const VecX& vdt, VecX& out) const {
+  out = q;
+  int jq = 0, jv = 0;
+  if (model_.floating) {
+    const Quat Q = Quat(q[3], q[4], q[5], q[6]).normalized();
+    out.segment<3>(0) += Q.toRotationMatrix() * vdt.segment<3>(3);
+    const Vec3 w = vdt.segment<3>(0);
+    const double th = w.norm();
+    Quat dQ = Quat::Identity();
+    if (th > 0.0) {
+      const double s = std::sin(0.5 * th) / th;
+      dQ = Quat(std::cos(0.5 * th), s * w.x(), s * w.y(), s * w.z());
+    }
+    const Quat Qn = (Q * dQ).normalized();
+    out[3] = Qn.w();
+    out[4] = Qn.x();
+    out[5] = Qn.y();
+    out[6] = Qn.z();
+    jq = 7;
+    jv = 6;
+  }
+  for (int k = 0; k < model_.njoints; ++k) out[jq + k] += vdt[jv + k];
+}
+
+void World::computeActuatorTorques(const VecX& q, const VecX& v) {
+  tau_.setZero();
+  for (size_t a = 0; a < actuators_.size(); ++a) {
+    const int iv = act_v_[a];
+    const double cmd = state_.commands.value[a];
+    double t = 0.0;
+    switch (actuators_[a].mode) {
+      case ActuatorMode::Passive: t = 0.0; break;
+      case ActuatorMode::Torque: t = cmd; break;
+      case ActuatorMode::Velocity: t = act_gain_[a] * (cmd - v[iv]); break;
+      case ActuatorMode::Position: {
+        const double wd = state_.commands.rate[a] + actuators_[a].position_gain * (cmd - q[act_q_[a]]);
+        t = act_gain_[a] * (wd - v[iv]);
+        break;
+      }
+    }
+    const double lim = act_limit_[a];
+    tau_[iv] = t > lim ? lim : (t < -lim ? -lim : t);
+  }
+}
+
+void World::evaluate(const VecX& q, const VecX& v, double t, bool update_anchors, VecX& qdd) {
+  forwardKinematics(model_, data_, q, v);
+  contact_.compute(model_, data_, *ground_, t, state_.contact, update_anchors, fext_, wrenches_);
+  for (int b = 0; b < model_.nb; ++b) fext_[b] += fuser_[b];
+  if (update_anchors && state_.step % config_.control_every == 0) {
+    readSensors();
+    if (controller_) controller_->update(sensors_, state_.commands);
+  }
+  computeActuatorTorques(q, v);
+  qdd = abaWithKinematics(model_, data_, v, tau_, &fext_);
+}
+
+void World::readSensors() {
+  const Model& m = model_;
+  sensors_.t = state_.t;
+  for (int j = 0; j < m.njoints; ++j) {
+    sensors_.q[j] = state_.q[m.jointQ(j)];
+    sensors_.v[j] = state_.v[m.jointV(j)];
+  }
+  if (m.floating) {
+    sensors_.base_orientation = Quat(state_.q[3], state_.q[4], state_.q[5], state_.q[6]);
+    sensors_.base_angular_velocity = state_.v.segment<3>(0);
+  }
+  for (size_t s = 0; s < contact_.soles().size(); ++s) {
+    const Sole& sole = contact_.soles()[s];
+    const Frame& F = m.frames[sensor_frame_[s]];
+    const Transform X_WB = data_.oMi[sole.body];
+    const Transform X_WF = X_WB * F.placement;
+    ForceTorqueReading& r = sensors_.ft[s];
+    // The sensor measures what the foot exerts on the ground: minus the contact wrench.
+    r.wrench_sensor = X_WF.actInv(Force(Vec6(-wrenches_[s].wrench_world.m)));
+    // ZMP from the reading, with the sensor-to-sole geometry known on the foot.
+    const Transform X_FS = F.placement.inverse() * sole.sole_in_body;
+    const Force G = X_FS.actInv(Force(Vec6(-r.wrench_sensor.m)));  // ground on foot, sole frame
+    r.normal_force = G.lin().z();
+    r.valid_zmp = r.normal_force > config_.zmp_min_force;
+    if (r.valid_zmp) {
+      r.zmp_sole = Vec3(-G.ang().y() / r.normal_force, G.ang().x() / r.normal_force, 0.0);
+      r.zmp_world = (X_WF * X_FS).actPoint(r.zmp_sole);
+    } else {
+      r.zmp_sole.setZero();
+      r.zmp_world.setZero();
+    }
+  }
+}
+
+void World::checkState() const {
+  auto fail = [&](const std::string& what) {
+    throw SimulationError("simulation diverged at step " + std::to_string(state_.step + 1) + ", t = " +
+                              num(state_.t + config_.dt) + " s: " + what,
+                          state_.step + 1, state_.t + config_.dt);
+  };
+  for (int k = 0; k < model_.nq; ++k) {
+    const double x = q1_[k];
+    if (!std::isfinite(x)) fail("q of " + qName(model_, k, false) + " = " + num(x));
+    if (std::abs(x) > config_.max_position) fail("q of " + qName(model_, k, false) + " = " + num(x) + " exceeds " +
+                                                   num(config_.max_position));
+  }
+  for (int k = 0; k < model_.nv; ++k) {
+    const double x = v1_[k];
+    if (!std::isfinite(x)) fail("v of " + qName(model_, k, true) + " = " + num(x));
+    if (std::abs(x) > config_.max_velocity) fail("v of " + qName(model_, k, true) + " = " + num(x) + " exceeds " +
+                                                   num(config_.max_velocity));
+  }
+}
+
+void World::step() {
+  const double dt = config_.dt;
+  const VecX& q = state_.q;
+  const VecX& v = state_.v;
+  if (config_.integrator == Integrator::SemiImplicitEuler) {
+    evaluate(q, v, state_.t, true, a1_);
+    v1_ = v;
+    v1_.noalias() += dt * a1_;
+    vavg_.noalias() = dt * v1_;
+    integrate(q, vavg_, q1_);
+  } else {
+    const double t = state_.t;
+    evaluate(q, v, t, true, a1_);
+    Vec3 pd1 = Vec3::Zero(), pd2 = Vec3::Zero(), pd3 = Vec3::Zero(), pd4 = Vec3::Zero();
+    auto baseRate = [&](const VecX& qq, const VecX& vv) {
+      return model_.floating ? Vec3(Quat(qq[3], qq[4], qq[5], qq[6]).normalized().toRotationMatrix() * vv.segment<3>(3))
+                             : Vec3::Zero();
+    };
+    pd1 = baseRate(q, v);
+    v2_ = v;
+    v2_.noalias() += (0.5 * dt) * a1_;
+    vavg_.noalias() = (0.5 * dt) * v;
+    integrate(q, vavg_, qtmp_);
+    pd2 = baseRate(qtmp_, v2_);
+    evaluate(qtmp_, v2_, t + 0.5 * dt, false, a2_);
+    v3_ = v;
+    v3_.noalias() += (0.5 * dt) * a2_;
+    vavg_.noalias() = (0.5 * dt) * v2_;
+    integrate(q, vavg_, qtmp_);
+    pd3 = baseRate(qtmp_, v3_);
+    evaluate(qtmp_, v3_, t + 0.5 * dt, false, a3_);
+    v4_ = v;
+    v4_.noalias() += dt * a3_;
+    vavg_.noalias() = dt * v3_;
+    integrate(q, vavg_, qtmp_);
+    pd4 = baseRate(qtmp_, v4_);
+    evaluate(qtmp_, v4_, t + dt, false, a4_);
+    // Velocities: v + dt/6 (a1 + 2 a2 + 2 a3 + a4).
+    v1_ = v;
+    v1_.noalias() += (dt / 6.0) * a1_;
+    v1_.noalias() += (dt / 3.0) * a2_;
+    v1_.noalias() += (dt / 3.0) * a3_;
+    v1_.noalias() += (dt / 6.0) * a4_;
+    // Positions from the averaged stage velocities; the base position from the
+    // averaged world-frame rates (so it is not first order in the rotation).
+    vavg_.noalias() = (dt / 6.0) * v;
+    vavg_.noalias() += (dt / 3.0) * v2_;
+    vavg_.noalias() += (dt / 3.0) * v3_;
+    vavg_.noalias() += (dt / 6.0) * v4_;
+    integrate(q, vavg_, q1_);
+    if (model_.floating) q1_.segment<3>(0) = q.segment<3>(0) + (dt / 6.0) * (pd1 + 2.0 * pd2 + 2.0 * pd3 + pd4);
+  }
+  checkState();
+  state_.q.swap(q1_);
+  state_.v.swap(v1_);
+  state_.t = static_cast<double>(state_.step + 1) * dt;  // no drift from repeated addition
+  ++state_.step;
+  for (Force& f : fuser_) f = Force::Zero();
+}
+
+SimState World::save() const {
+  SimState s = state_;
+  if (controller_) controller_->saveState(s.controller);
+  return s;
+}
+
+void World::restore(const SimState& s) {
+  if (s.q.size() != model_.nq || s.v.size() != model_.nv ||
+      s.contact.size() != state_.contact.size() || s.commands.value.size() != actuators_.size())
+    throw std::invalid_argument("restore: checkpoint does not match this world");
+  state_ = s;
+  if (controller_) controller_->restoreState(s.controller);
+}
+
+std::uint64_t World::stateHash() const {
+  std::uint64_t h = fnv1a(&state_.step, sizeof(state_.step));
+  h = fnv1a(&state_.t, sizeof(double), h);
+  h = fnv1a(state_.q.data(), sizeof(double) * state_.q.size(), h);
+  h = fnv1a(state_.v.data(), sizeof(double) * state_.v.size(), h);
+  for (const ContactPointState& c : state_.contact) {
+    h = fnv1a(c.anchor.data(), 3 * sizeof(double), h);
+    const unsigned char st = static_cast<unsigned char>(c.status);
+    h = fnv1a(&st, 1, h);
+  }
+  h = fnv1a(state_.commands.value.data(), sizeof(double) * state_.commands.value.size(), h);
+  h = fnv1a(state_.commands.rate.data(), sizeof(double) * state_.commands.rate.size(), h);
+  if (controller_) {
+    std::vector<double> c;
+    controller_->saveState(c);
+    h = fnv1a(c.data(), sizeof(double) * c.size(), h);
+  }
+  return h;
+}
+
+}  // namespace fulcrum::sim
