@@ -59,8 +59,8 @@ const VecX& abaPasses23(const Model& m, Data& d, const VecX& v, const VecX& tau)
     const Vec6 Ic = d.IA[i] * c;
     const double Uc = U.dot(c);
     d.f[p].m += d.f[i].m + Ic + U * ((u - Uc) * Dinv);
-    d.IA[p].noalias() += d.IA[i];
-    d.IA[p].noalias() -= (U * Dinv) * U.transpose();
+    // One sweep over the 36 entries: IA_p += IA - U U^T / D.
+    d.IA[p] += d.IA[i] - (U * Dinv) * U.transpose();
   }
 
   // Pass 3 (root to leaves): accelerations. Bodies carry a - a_gravity.
