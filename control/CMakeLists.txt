@@ -1,1 +1,7 @@
-# Controllers (contact torque, balance) are added by the control milestone.
+# The paper's controllers and their analysis (transfer functions, contact-torque loops).
+add_library(fulcrum_control
+  transfer_function.cpp
+  torque_analysis.cpp
+)
+add_library(fulcrum::control ALIAS fulcrum_control)
+target_link_libraries(fulcrum_control PUBLIC fulcrum::engine)

@@ -59,3 +59,6 @@ foreach(_t IN ITEMS test_cli test_bad_input)
   add_dependencies(${_t} fulcrum)
   target_compile_definitions(${_t} PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 endforeach()
+
+# Control: transfer functions and the torque-loop analysis.
+fulcrum_add_test(test_control_tf control_tf_test.cpp LIBS fulcrum::control)
