@@ -4,6 +4,7 @@
 #include <random>
 
 #include "control/torque_analysis.h"
+#include "control/torque_controller.h"
 #include "test_util.h"
 
 namespace fulcrum::control {
@@ -126,6 +127,87 @@ TEST(TorqueLoop, BodeCsvHeaderAndRows) {
   const std::string csv = bodeCsv(TorqueController::TwoDof, TorqueLoopGains(), 200.0, {1.0, 10.0});
   EXPECT_EQ(csv.substr(0, csv.find('\n')), "frequency_hz,g1_mag,g1_phase_deg,g2_over_ke_mag,g2_phase_deg");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+}
+
+}  // namespace
+}  // namespace fulcrum::control
+
+namespace fulcrum::control {
+namespace {
+
+// The discrete controller in a loop with the servo P = 1/s(Ts+1) (exact
+// integration of the servo between samples is not needed: a fine sub-step) and
+// a spring tau = k_e (q - q_e).
+struct Loop {
+  double q = 0, qd = 0, T = 0.004, ke, h = 1e-3;
+  int sub = 20;
+  double tau(double qe) const { return ke * (q - qe); }
+  void advance(double wd) {
+    const double dt = h / sub;
+    for (int k = 0; k < sub; ++k) {
+      const double qdd = (wd - qd) / T;
+      qd += dt * qdd;
+      q += dt * qd;
+    }
+  }
+};
+
+TEST(ContactTorqueController, TwoDofTracksAStepWithoutSteadyStateError) {
+  const TorqueLoopGains g;
+  Loop L;
+  L.ke = 200.0;
+  ContactTorqueController c(TorqueController::TwoDof, g, L.h, 1e9);
+  double t_rise = -1.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double tau = L.tau(0.0);
+    if (t_rise < 0 && tau >= 0.9) t_rise = k * L.h;
+    L.advance(c.update(1.0, tau));
+  }
+  EXPECT_NEAR(L.tau(0.0), 1.0, 1e-6);  // the integrator removes the error
+  // Closed loop ~ first order with bandwidth k_e (C_A + C_B) / ... : rise within 0.2 s.
+  EXPECT_GT(t_rise, 0.0);
+  EXPECT_LT(t_rise, 0.2);
+}
+
+TEST(ContactTorqueController, OneDofMatchesItsAnalyticResponse) {
+  // Sinusoidal tau_d at 2 Hz: amplitude ratio and phase of tau/tau_d vs G1.
+  const TorqueLoopGains g;
+  Loop L;
+  L.ke = 200.0;
+  ContactTorqueController c(TorqueController::OneDof, g, L.h, 1e9);
+  const double f = 2.0, w = 2 * M_PI * f;
+  double sc = 0, cc = 0, ss = 0, cs = 0;
+  const int n = 8000;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * L.h;
+    const double tau = L.tau(0.0);
+    if (k >= n - 4000) {
+      sc += tau * std::sin(w * t);
+      cc += tau * std::cos(w * t);
+      ss += std::sin(w * t) * std::sin(w * t);
+      cs += std::cos(w * t) * std::cos(w * t);
+    }
+    L.advance(c.update(std::sin(w * t), tau));
+  }
+  const Complex measured(sc / ss, cc / cs);
+  const Complex expected = torqueResponse(TorqueController::OneDof, g, 200.0, f).g1;
+  // One sample of delay (the measurement is read before the command acts) and
+  // the zero-order hold: about w h = 1.3 % of phase at 2 Hz.
+  EXPECT_NEAR(std::abs(measured), std::abs(expected), 0.02 * std::abs(expected));
+  EXPECT_NEAR(std::arg(measured), std::arg(expected), 0.03);
+}
+
+TEST(ContactTorqueController, OutputRespectsTheVelocityLimit) {
+  const TorqueLoopGains g;
+  ContactTorqueController c(TorqueController::TwoDof, g, 1e-3, 0.5);
+  for (int k = 0; k < 2000; ++k) {
+    const double w = c.update(100.0, 0.0);
+    EXPECT_LE(std::abs(w), 0.5 + 1e-12);
+  }
+  // No wind-up: with the error reversed the output leaves the limit within a few samples.
+  int k = 0;
+  while (c.update(-100.0, 0.0) > 0.0 && k < 100) ++k;
+  EXPECT_LT(k, 5);
 }
 
 }  // namespace
