@@ -1,6 +1,10 @@
 # Benchmarks (Google Benchmark). Built with the project's flags (-O2 -ffp-contract=off,
 # no -ffast-math, no -march): run bench/run.sh for a release build and JSON output.
-find_package(benchmark REQUIRED)
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found (libbenchmark-dev): benchmarks skipped")
+  return()
+endif()
 
 # Per-robot algorithms on the shared URDFs (skipped at run time when the folder is absent).
 add_executable(fulcrum_bench_algorithms bench_algorithms.cpp)

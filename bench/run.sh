@@ -67,15 +67,17 @@ jsons=()
 if [ -z "$ONLY" ] || [ "$ONLY" = algorithms ]; then
   "$BUILD_DIR/bench/fulcrum_bench_algorithms" "${COMMON[@]}" \
     "--benchmark_out=$OUT_DIR/algorithms.json" "$@"
-  jsons+=("$OUT_DIR/algorithms.json")
+  # No file when nothing ran (robots folder absent or the filter matched nothing).
+  if [ -s "$OUT_DIR/algorithms.json" ]; then jsons+=("$OUT_DIR/algorithms.json"); fi
 fi
 if [ -z "$ONLY" ] || [ "$ONLY" = scaling ]; then
   "$BUILD_DIR/bench/fulcrum_bench_scaling" "${COMMON[@]}" \
     "--benchmark_out=$OUT_DIR/scaling.json" "$@"
-  jsons+=("$OUT_DIR/scaling.json")
+  if [ -s "$OUT_DIR/scaling.json" ]; then jsons+=("$OUT_DIR/scaling.json"); fi
 fi
 
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT_DIR/machine.txt"
+if [ "${#jsons[@]}" -eq 0 ]; then echo "no benchmark results"; exit 0; fi
 python3 "$ROOT/bench/table.py" "${jsons[@]}" > "$OUT_DIR/tables.md"
 python3 "$ROOT/bench/table.py" --time real "${jsons[@]}" > "$OUT_DIR/tables_real_time.md"
 echo

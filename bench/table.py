@@ -38,6 +38,7 @@ REFERENCE = OrderedDict([
 ])
 
 UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+FITS = {}  # "ALGO/shape" -> {"big_o", "coef" (ns), "rms"} from Google Benchmark's complexity fit
 
 
 def load(paths, time_key):
@@ -47,8 +48,12 @@ def load(paths, time_key):
     aggregates = {}           # (run_name, aggregate_name) -> value (ns or ratio)
     counters = {}
     for p in paths:
-        with open(p) as f:
-            doc = json.load(f)
+        try:
+            with open(p) as f:
+                doc = json.load(f)
+        except (OSError, ValueError) as e:
+            print(f"table.py: skipping {p}: {e}", file=sys.stderr)
+            continue
         if context is None:
             context = doc.get("context", {})
         for b in doc.get("benchmarks", []):
@@ -56,6 +61,14 @@ def load(paths, time_key):
             if b.get("run_type") == "aggregate":
                 agg = b.get("aggregate_name", "")
                 if agg in ("BigO", "RMS"):
+                    fam = name[: -len("_" + agg)] if name.endswith("_" + agg) else name
+                    key = "cpu_coefficient" if time_key == "cpu_time" else "real_coefficient"
+                    fits = FITS.setdefault(fam, {})
+                    if agg == "BigO":
+                        fits["big_o"] = b.get("big_o", "?")
+                        fits["coef"] = b.get(key, 0.0)
+                    else:
+                        fits["rms"] = b.get("rms", b.get(time_key, 0.0))
                     continue
                 unit = b.get("aggregate_unit", "time")
                 val = b.get(time_key, 0.0)
@@ -190,6 +203,12 @@ def scaling_tables(med, out):
                 if lo in t and hi in t:
                     parts.append(f"{a} x{t[hi] / t[lo]:.0f}")
             out.append(f"From N={lo} to N={hi} (x{hi // lo}): " + ", ".join(parts) + ".")
+            out.append("")
+        fits = [(a, FITS.get(f"{a}/{shape}")) for a in algos]
+        fits = [f"{a} {f['coef']:.3g} {f['big_o']}" + (f" (RMS {100 * f['rms']:.0f} %)" if "rms" in f else "")
+                for a, f in fits if f and "coef" in f]
+        if fits:
+            out.append("Complexity fit (Google Benchmark, ns): " + ", ".join(fits) + ".")
             out.append("")
 
 
