@@ -60,5 +60,9 @@ foreach(_t IN ITEMS test_cli test_bad_input)
   target_compile_definitions(${_t} PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 endforeach()
 
+# Simulation: sole contact and the World (docs/contact.md), servo actuators (docs/simulation.md).
+fulcrum_add_test(test_sim_contact sim_contact_test.cpp)
+fulcrum_add_test(test_sim_actuator sim_actuator_test.cpp)
+
 # Control: transfer functions and the torque-loop analysis.
 fulcrum_add_test(test_control_tf control_tf_test.cpp LIBS fulcrum::control)
