@@ -3,6 +3,9 @@
 //   fulcrum info MODEL.urdf [--floating] [--json]
 //   fulcrum dynamics MODEL.urdf --input STATES.json [--floating] [--output FILE] [--compact]
 //   fulcrum demo
+//   fulcrum simulate SCENARIO.json [--log OUT.flog] [--checkpoint-at K --checkpoint FILE] [--resume FILE]
+//   fulcrum replay LOG.flog
+//   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE]
 //
 // Every failure prints one line "fulcrum: error: ..." on stderr and exits with
 // 1 (bad file or input) or 2 (bad command line). See docs/cli.md.
@@ -18,6 +21,7 @@
 #include "engine/version.h"
 #include "fulcrum/commands.h"
 #include "fulcrum/common.h"
+#include "fulcrum/sim_commands.h"
 
 namespace {
 
@@ -51,11 +55,14 @@ int run(int argc, char** argv) {
 
   CLI::App* demo = app.add_subcommand("demo", "Info and the dynamics of one state of the bundled robot.");
 
+  SimCommands sim(app);  // simulate, replay, log-csv (docs/logs.md)
+
   // CLI11 would call a mistyped command a missing one: name it instead.
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string cmd = argv[1];
-    if (cmd != "info" && cmd != "dynamics" && cmd != "demo")
-      return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics or demo; run 'fulcrum --help')");
+    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && !SimCommands::isCommand(cmd))
+      return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, " +
+                                     SimCommands::names() + "; run 'fulcrum --help')");
   }
   try {
     app.parse(argc, argv);
@@ -67,6 +74,7 @@ int run(int argc, char** argv) {
   if (*info) return runInfo(info_opt);
   if (*dyn) return runDynamics(dyn_opt);
   if (*demo) return runDemo();
+  if (sim.parsed()) return sim.run();
   return fail(kExitBadUsage, "no command given (run 'fulcrum --help' for usage)");
 }
 

@@ -1,0 +1,709 @@
+// Simulation logs, replay, checkpoints and JSON scenarios (docs/logs.md):
+// determinism in one process and across processes, bit-exact replay and its
+// detection of a one-bit change, checkpoint/restore (in process and in a fresh
+// process), the divergence guard's complete log, atomic writes, CSV export
+// checked against an in-process run, and bad logs / scenarios / models.
+// Fixtures: tests/data/sim/ (they use robots/models/pendulum_foot.urdf).
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_run.h"
+#include "engine/sim/log.h"
+#include "engine/sim/scenario_json.h"
+#include "robots/urdf/urdf_loader.h"
+#include "test_util.h"
+
+namespace fulcrum::test {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace fulcrum::sim;
+using ojson = nlohmann::ordered_json;
+
+const std::string kBundled = std::string(FULCRUM_SOURCE_DIR) + "/robots/models/pendulum_foot.urdf";
+const std::string kStand = testData("sim/stand.json");
+const std::string kTilting = testData("sim/tilting_rk4.json");
+const std::string kScripted = testData("sim/scripted_fixed.json");
+const std::string kDiverge = testData("sim/diverge.json");
+
+// ---- helpers (independent of the code under test) --------------------------------
+
+std::string hexOf(std::uint64_t x) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(x));
+  return b;
+}
+
+std::string shortestText(double x) {
+  char b[64];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
+}
+
+std::uint64_t bitsOf(double x) {
+  std::uint64_t u;
+  std::memcpy(&u, &x, 8);
+  return u;
+}
+
+void writeBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, sep);) out.push_back(item);
+  return out;
+}
+
+// One stderr line "fulcrum: error: ..." with every culprit, exit `status`.
+void expectOneLineError(const CliRun& r, int status, const std::vector<std::string>& culprits) {
+  ASSERT_TRUE(r.exited) << "killed by signal " << r.signal << "; stderr: " << r.err;
+  EXPECT_EQ(r.status, status) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "not one line:\n" << r.err;
+  EXPECT_EQ(r.err.rfind("fulcrum: error: ", 0), 0u) << r.err;
+  for (const std::string& c : culprits) EXPECT_NE(r.err.find(c), std::string::npos) << "'" << c << "' not in: " << r.err;
+}
+
+// A copy of a fixture scenario in the scratch folder, with the model path made
+// absolute (or replaced) and an edit applied.
+std::string scenarioCopy(const std::string& fixture, const std::function<void(ojson&)>& edit = {},
+                         const std::string& model = kBundled) {
+  std::ifstream in(fixture);
+  ojson doc = ojson::parse(in);
+  doc["model"] = model;
+  if (edit) edit(doc);
+  return writeScratch("scenario.json", doc.dump(2));
+}
+
+// Runs `fulcrum simulate` and expects success.
+CliRun simulateOk(const std::vector<std::string>& args) {
+  std::vector<std::string> a{"simulate"};
+  a.insert(a.end(), args.begin(), args.end());
+  CliRun r = runCli(a);
+  EXPECT_TRUE(r.exited) << "signal " << r.signal;
+  EXPECT_EQ(r.status, 0) << r.err;
+  return r;
+}
+
+// Per-step state hashes of an in-process run of a scenario (steps 1..N).
+std::vector<std::uint64_t> inProcessHashes(const Scenario& sc) {
+  ScenarioRun run(sc);
+  std::vector<std::uint64_t> h;
+  while (run.world().state().step < sc.steps) {
+    run.step();
+    h.push_back(run.world().stateHash());
+  }
+  return h;
+}
+
+int jointQ(const World& w, const std::string& joint) { return w.model().jointQ(w.model().jointIndex(joint)); }
+
+// =====================================================================================
+// Determinism in one process
+
+TEST(SimLog, TwoWorldsFromOneScenarioGiveIdenticalHashesAtEveryStep) {
+  for (const std::string& file : {kStand, kTilting, kScripted}) {
+    SCOPED_TRACE(file);
+    const Scenario sc = loadScenarioFile(file);
+    ScenarioRun a(sc), b(sc);
+    std::set<std::uint64_t> distinct;
+    long steps = 0;
+    while (a.world().state().step < sc.steps) {
+      a.step();
+      b.step();
+      ++steps;
+      ASSERT_EQ(a.world().stateHash(), b.world().stateHash()) << "step " << steps;
+      ASSERT_EQ(bitsOf(a.world().state().v[a.world().model().nv - 1]), bitsOf(b.world().state().v[b.world().model().nv - 1]));
+      distinct.insert(a.world().stateHash());
+    }
+    EXPECT_EQ(steps, sc.steps);
+    // The state moves (at least t does): every step has its own hash.
+    EXPECT_EQ(static_cast<long>(distinct.size()), steps);
+  }
+}
+
+TEST(SimLog, StandScenarioCarriesTheRobotsWeightThroughTheSole) {
+  // Guards the fixture itself: the robot lands and stands (so the logs below
+  // hold real contact data), and the push changes the run from its step on.
+  const Scenario sc = loadScenarioFile(kStand);
+  ScenarioRun run(sc);
+  const double weight = run.world().model().total_mass * 9.81;
+  ASSERT_NEAR(weight, 2.8 * 9.81, 1e-9);
+  while (run.world().state().step < 700) run.step();  // t = 0.175 s, before the push
+  const ForceTorqueReading& ft = run.world().sensors().ft.at(0);
+  EXPECT_NEAR(ft.normal_force, weight, 0.01 * weight);
+  EXPECT_NEAR(ft.wrench_sensor.lin().z(), -weight, 0.01 * weight);  // the foot pushes down on the ground
+  EXPECT_TRUE(ft.valid_zmp);
+  EXPECT_LT(std::abs(ft.zmp_sole.x()), 1e-3);
+}
+
+TEST(SimLog, HashesAgreeUntilTheFirstStepThatSeesADifferentInput) {
+  // Same scenario but a stronger push (from t = 0.2 s = step 800): hashes equal
+  // up to state step 800, different from state step 801 on.
+  ojson doc;
+  {
+    std::ifstream in(kStand);
+    doc = ojson::parse(in);
+  }
+  const std::string dir = fs::path(kStand).parent_path().string();
+  const Scenario a = parseScenario(doc, "a", dir);
+  doc["external_wrenches"][0]["force"][0] = 0.6;
+  const Scenario b = parseScenario(doc, "b", dir);
+  const std::vector<std::uint64_t> ha = inProcessHashes(a), hb = inProcessHashes(b);
+  ASSERT_EQ(ha.size(), 2000u);
+  ASSERT_EQ(hb.size(), 2000u);
+  for (std::size_t i = 0; i < 800; ++i) ASSERT_EQ(ha[i], hb[i]) << "state step " << i + 1;
+  for (std::size_t i = 800; i < 2000; ++i) ASSERT_NE(ha[i], hb[i]) << "state step " << i + 1;
+}
+
+// =====================================================================================
+// Determinism across processes
+
+TEST(SimLog, TwoProcessesWriteByteIdenticalLogs) {
+  const std::string a = scratchFile("a.flog"), b = scratchFile("b.flog");
+  const CliRun ra = simulateOk({kStand, "--log", a});
+  const CliRun rb = simulateOk({kStand, "--log", b});
+  const std::string ba = readWhole(a), bb = readWhole(b);
+  ASSERT_GT(ba.size(), 2000u * 8u);
+  EXPECT_TRUE(ba == bb) << "logs of two runs differ";
+  EXPECT_FALSE(fs::exists(a + ".tmp"));
+  // The wall time is printed, not logged.
+  EXPECT_NE(ra.out.find("wall time "), std::string::npos) << ra.out;
+  const LogReader log(a);
+  EXPECT_FALSE(log.header().dump().find("wall") != std::string::npos);
+  EXPECT_EQ(log.numRecords(), 2000);
+  EXPECT_TRUE(log.completed());
+  // The printed final hash is the last record's hash, and both equal an
+  // in-process run's hashes at every step.
+  const std::vector<std::uint64_t> h = inProcessHashes(loadScenarioFile(kStand));
+  const int hf = log.layout().index("hash");
+  ASSERT_GE(hf, 0);
+  for (long i = 0; i < log.numRecords(); ++i) ASSERT_EQ(log.bits(i, hf), h[static_cast<std::size_t>(i)]) << "record " << i;
+  EXPECT_NE(ra.out.find("final state hash " + hexOf(h.back())), std::string::npos) << ra.out;
+  EXPECT_NE(rb.out.find("final state hash " + hexOf(h.back())), std::string::npos) << rb.out;
+  std::uint64_t chain = 1469598103934665603ULL;  // FNV-1a of the per-step hashes' bytes
+  for (std::uint64_t x : h)
+    for (int k = 0; k < 8; ++k) chain = (chain ^ ((x >> (8 * k)) & 0xff)) * 1099511628211ULL;
+  EXPECT_EQ(log.runHash(), chain);
+  EXPECT_NE(ra.out.find("run hash " + hexOf(chain)), std::string::npos) << ra.out;
+}
+
+// =====================================================================================
+// Log contents and CSV export
+
+TEST(SimLog, CsvExportHoldsTheSimulatedValues) {
+  const std::string log = scratchFile("csv.flog"), csv = scratchFile("out.csv");
+  simulateOk({kStand, "--log", log});
+  const CliRun r = runCli({"log-csv", log, "--signals", "t,q.knee,ft.sole.fz,zmp.sole.x,contact.sole.points,cmd.knee,ext.upper.fx",
+                           "--output", csv});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(csv + ".tmp"));
+  const std::vector<std::string> rows = lines(readWhole(csv));
+  ASSERT_EQ(rows.size(), 2001u);
+  EXPECT_EQ(rows[0], "t,q.knee,ft.sole.fz,zmp.sole.x,contact.sole.points,cmd.knee,ext.upper.fx");
+
+  // The same run in this process: every CSV value reads back as the very same double.
+  const Scenario sc = loadScenarioFile(kStand);
+  ScenarioRun run(sc);
+  const World& w = run.world();
+  const int knee = jointQ(w, "knee");
+  int pushed = 0, commanded = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    run.step();
+    const std::vector<std::string> c = split(rows[i], ',');
+    ASSERT_EQ(c.size(), 7u) << rows[i];
+    ASSERT_EQ(bitsOf(std::strtod(c[0].c_str(), nullptr)), bitsOf(w.state().t)) << rows[i];
+    ASSERT_EQ(bitsOf(std::strtod(c[1].c_str(), nullptr)), bitsOf(w.state().q[knee])) << rows[i];
+    const ForceTorqueReading& ft = w.sensors().ft[0];
+    ASSERT_EQ(bitsOf(std::strtod(c[2].c_str(), nullptr)), bitsOf(ft.wrench_sensor.lin().z())) << rows[i];
+    ASSERT_EQ(bitsOf(std::strtod(c[3].c_str(), nullptr)), bitsOf(ft.zmp_sole.x())) << rows[i];
+    int touching = 0;
+    for (const ContactPointState& p : w.state().contact) touching += p.status != PointContact::Lifted;
+    ASSERT_EQ(std::stoi(c[4]), touching) << rows[i];
+    ASSERT_EQ(bitsOf(std::strtod(c[5].c_str(), nullptr)), bitsOf(w.state().commands.value[1])) << rows[i];
+    ASSERT_EQ(bitsOf(std::strtod(c[6].c_str(), nullptr)), bitsOf(run.lastExternal().at(0).lin().x())) << rows[i];
+    pushed += std::strtod(c[6].c_str(), nullptr) == 0.5;
+    commanded += std::strtod(c[5].c_str(), nullptr) == 0.05;
+  }
+  // The scripted inputs landed where the scenario puts them: the push on the
+  // 200 steps of [0.2, 0.25) s, the knee set-point from the control update at 0.3 s.
+  EXPECT_EQ(pushed, 200);
+  EXPECT_EQ(commanded, 2000 - 1200);
+  EXPECT_EQ(split(rows[800], ',')[6], "0");    // state step 800: during step 799
+  EXPECT_EQ(split(rows[801], ',')[6], "0.5");  // state step 801: during step 800 (t = 0.2 s)
+}
+
+TEST(SimLog, CsvSignalSelection) {
+  const std::string log = scratchFile("sel.flog");
+  simulateOk({kStand, "--log", log});
+  // A prefix pattern, every K-th record, standard output.
+  const CliRun r = runCli({"log-csv", log, "--signals", "step,q.*", "--every", "100"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::vector<std::string> rows = lines(r.out);
+  ASSERT_EQ(rows.size(), 21u);
+  EXPECT_EQ(rows[0], "step,q.base.x,q.base.y,q.base.z,q.base.qw,q.base.qx,q.base.qy,q.base.qz,q.ankle,q.knee");
+  EXPECT_EQ(split(rows[1], ',')[0], "1");
+  EXPECT_EQ(split(rows[2], ',')[0], "101");
+  EXPECT_EQ(split(rows[20], ',')[0], "1901");
+  // --list names every field once, with its type.
+  const CliRun l = runCli({"log-csv", log, "--list"});
+  ASSERT_EQ(l.status, 0) << l.err;
+  const std::vector<std::string> names = lines(l.out);
+  EXPECT_EQ(names.front(), "step i64");
+  EXPECT_EQ(names.back(), "hash u64");
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  for (const char* n : {"t f64", "v.knee f64", "enc.q.ankle f64", "imu.qw f64", "ft.sole.tx f64", "zmp.sole.valid u64",
+                        "cmd_rate.knee f64", "tau.ankle f64", "ext.upper.tz f64"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  // An unknown signal is named.
+  expectOneLineError(runCli({"log-csv", log, "--signals", "t,q.hip"}), 1, {log, "no signal 'q.hip'"});
+  expectOneLineError(runCli({"log-csv", log, "--signals", "t,,q.knee"}), 2, {"empty signal name"});
+}
+
+// =====================================================================================
+// Replay
+
+TEST(SimLog, ReplayOfAnUntouchedLogIsIdentical) {
+  for (const std::string& file : {kStand, kTilting, kScripted}) {
+    SCOPED_TRACE(file);
+    const std::string log = scratchFile("replay.flog");
+    simulateOk({file, "--log", log});
+    const long n = LogReader(log).numRecords();
+    const CliRun r = runCli({"replay", log});
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(r.out.rfind("identical: " + std::to_string(n) + " steps (1 to " + std::to_string(n) + ")", 0), 0u) << r.out;
+  }
+}
+
+struct Flip {
+  std::string field;  // signal name
+  long record;        // 0-based
+  int bit;
+  std::string label;  // how replay names it
+};
+
+TEST(SimLog, ReplayReportsAOneBitChangeWithItsStepAndQuantity) {
+  const std::string log = scratchFile("orig.flog");
+  simulateOk({kStand, "--log", log});
+  const std::string original = readWhole(log);
+  const LogReader reader(log);
+  const double dt = 0.00025;
+  for (const Flip& f : {Flip{"q.knee", 1000, 0, "q[joint 'knee']"}, Flip{"v.base.wy", 5, 51, "v[base angular velocity y]"},
+                        Flip{"ft.sole.fz", 1500, 12, "ft.sole.fz"}, Flip{"cmd.knee", 1700, 40, "cmd.knee"},
+                        Flip{"q.base.z", 0, 63, "q[base position z]"}}) {
+    SCOPED_TRACE(f.field);
+    const int field = reader.layout().index(f.field);
+    ASSERT_GE(field, 0);
+    const std::size_t off = reader.recordOffset(f.record) + 8 * static_cast<std::size_t>(field);
+    std::string bytes = original;
+    bytes[off + f.bit / 8] = static_cast<char>(bytes[off + f.bit / 8] ^ (1 << (f.bit % 8)));
+    const std::string bad = scratchFile("flipped.flog");
+    writeBytes(bad, bytes);
+    std::uint64_t was, now;
+    std::memcpy(&was, original.data() + off, 8);
+    std::memcpy(&now, bytes.data() + off, 8);
+    ASSERT_EQ(was ^ now, std::uint64_t{1} << f.bit);
+    const CliRun r = runCli({"replay", bad});
+    ASSERT_TRUE(r.exited);
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
+    const long step = f.record + 1;
+    const std::string expect = "differs at step " + std::to_string(step) + " (t = " +
+                               shortestText(static_cast<double>(step) * dt) + " s): " + f.label + " " + hexOf(now) +
+                               " != " + hexOf(was);
+    EXPECT_EQ(r.out.rfind(expect, 0), 0u) << "expected: " << expect << "\ngot: " << r.out;
+    EXPECT_EQ(lines(r.out).size(), 1u) << r.out;
+  }
+}
+
+// =====================================================================================
+// Checkpoints
+
+TEST(SimLog, CheckpointRestoreIntoAFreshWorldIsBitIdentical) {
+  struct Case {
+    std::string file;
+    long k;
+    bool records_too;  // K on a control step: the held sensor readings match too
+  };
+  for (const Case& c : {Case{kStand, 900, true}, Case{kStand, 901, false}, Case{kTilting, 600, true},
+                        Case{kScripted, 0, true}, Case{kScripted, 137, true}}) {
+    SCOPED_TRACE(c.file + " K = " + std::to_string(c.k));
+    const Scenario sc = loadScenarioFile(c.file);
+    // Uninterrupted.
+    ScenarioRun a(sc);
+    const LogLayout layout = LogLayout::forWorld(a.world(), a.externalBodies(), a.externalNames());
+    std::vector<std::vector<unsigned char>> full;
+    std::vector<std::uint64_t> ha;
+    while (a.world().state().step < sc.steps) {
+      a.step();
+      ha.push_back(a.world().stateHash());
+      full.emplace_back(layout.recordBytes());
+      layout.fill(a.world(), a.lastExternal(), full.back().data());
+    }
+    // K steps, checkpoint to a file, restore into a fresh world, N - K steps.
+    const std::string file = scratchFile("state.ckpt");
+    {
+      ScenarioRun b(sc);
+      while (b.world().state().step < c.k) b.step();
+      Checkpoint ck;
+      ck.state = b.world().save();
+      ck.model_hash = b.modelHash();
+      ck.scenario_hash = scenarioHash(sc);
+      ck.state_hash = b.world().stateHash();
+      writeCheckpoint(file, ck);
+    }
+    EXPECT_FALSE(fs::exists(file + ".tmp"));
+    const Checkpoint ck = readCheckpoint(file);
+    EXPECT_EQ(ck.state.step, c.k);
+    ScenarioRun fresh(sc);
+    fresh.world().restore(ck.state);
+    EXPECT_EQ(fresh.world().stateHash(), ck.state_hash);
+    if (c.k > 0) {
+      EXPECT_EQ(ck.state_hash, ha[static_cast<std::size_t>(c.k - 1)]);
+    }
+    std::vector<unsigned char> rec(layout.recordBytes());
+    while (fresh.world().state().step < sc.steps) {
+      fresh.step();
+      const std::size_t i = static_cast<std::size_t>(fresh.world().state().step - 1);
+      ASSERT_EQ(fresh.world().stateHash(), ha[i]) << "state step " << i + 1;
+      if (c.records_too) {
+        layout.fill(fresh.world(), fresh.lastExternal(), rec.data());
+        ASSERT_TRUE(rec == full[i]) << "record of state step " << i + 1;
+      }
+    }
+  }
+}
+
+TEST(SimLog, ResumeInAFreshProcessContinuesTheRunBitForBit) {
+  const std::string full = scratchFile("full.flog"), first = scratchFile("first.flog"), second = scratchFile("second.flog");
+  const std::string ck = scratchFile("k900.ckpt");
+  simulateOk({kStand, "--log", full});
+  const CliRun rc = simulateOk({kStand, "--log", first, "--checkpoint-at", "900", "--checkpoint", ck});
+  EXPECT_NE(rc.out.find("checkpoint " + ck + " at step 900"), std::string::npos) << rc.out;
+  ASSERT_TRUE(fs::exists(ck));
+  const CliRun rr = simulateOk({kStand, "--resume", ck, "--log", second});
+  EXPECT_NE(rr.out.find("steps 1100 (901 to 2000)"), std::string::npos) << rr.out;
+
+  const LogReader lf(full), l1(first), l2(second);
+  ASSERT_EQ(lf.numRecords(), 2000);
+  ASSERT_EQ(l1.numRecords(), 2000);
+  ASSERT_EQ(l2.numRecords(), 1100);
+  EXPECT_EQ(l2.firstStep(), 901);
+  const int hf = lf.layout().index("hash");
+  for (long i = 0; i < 900; ++i) ASSERT_EQ(l1.bits(i, hf), lf.bits(i, hf)) << "record " << i;
+  // Steps 901..2000 of the resumed process: the same hashes and the same records.
+  const std::size_t R = lf.layout().recordBytes();
+  for (long i = 0; i < 1100; ++i) {
+    ASSERT_EQ(l2.bits(i, hf), lf.bits(900 + i, hf)) << "step " << 901 + i;
+    ASSERT_EQ(std::memcmp(l2.record(i), lf.record(900 + i), R), 0) << "step " << 901 + i;
+  }
+  EXPECT_EQ(readCheckpoint(ck).state_hash, lf.bits(899, hf));
+  // The resumed log replays from its embedded checkpoint.
+  const CliRun r = runCli({"replay", second});
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ(r.out.rfind("identical: 1100 steps (901 to 2000)", 0), 0u) << r.out;
+}
+
+TEST(SimLog, CheckpointFilesAreValidated) {
+  const std::string ck = scratchFile("v.ckpt");
+  simulateOk({kStand, "--checkpoint-at", "40", "--checkpoint", ck});
+  const std::string bytes = readWhole(ck);
+  const Checkpoint c = decodeCheckpoint(bytes, "x");
+  EXPECT_EQ(c.state.step, 40);
+  EXPECT_EQ(c.state.contact.size(), 6u);
+  EXPECT_EQ(encodeCheckpoint(c), bytes);
+  auto decodeError = [](const std::string& b) {
+    try {
+      decodeCheckpoint(b, "ck");
+    } catch (const LogError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(decodeError(bytes.substr(0, bytes.size() - 9)).rfind("ck: truncated checkpoint", 0), 0u);
+  std::string flipped = bytes;
+  flipped[70] = static_cast<char>(flipped[70] ^ 4);  // inside q[0]
+  EXPECT_EQ(decodeError(flipped), "ck: corrupt checkpoint: checksum mismatch");
+  EXPECT_EQ(decodeError("hello world, not a checkpoint"), "ck: not a Fulcrum checkpoint");
+
+  // Through the CLI: a corrupt file, another scenario's checkpoint, a bad K.
+  const std::string bad = writeScratch("bad.ckpt", flipped);
+  expectOneLineError(runCli({"simulate", kStand, "--resume", bad}), 1, {bad, "checksum mismatch"});
+  expectOneLineError(runCli({"simulate", kTilting, "--resume", ck}), 1, {ck, "another scenario"});
+  expectOneLineError(runCli({"simulate", kStand, "--checkpoint-at", "5"}), 2, {"--checkpoint FILE"});
+  expectOneLineError(runCli({"simulate", kStand, "--checkpoint-at", "2001", "--checkpoint", ck}), 2, {"2001", "0 to 2000"});
+  expectOneLineError(runCli({"simulate", kStand, "--resume", scratchFile("none.ckpt")}), 1, {"none.ckpt", "no such file"});
+}
+
+// =====================================================================================
+// Divergence guard
+
+TEST(SimLog, DivergenceStopsWithACompleteLogUpToTheLastGoodStep) {
+  const std::string log = scratchFile("diverged.flog");
+  const CliRun r = runCli({"simulate", kDiverge, "--log", log});
+  expectOneLineError(r, 1, {kDiverge, "simulation diverged", log});
+  const std::regex re(R"(simulation diverged at step (\d+), t = ([0-9.e+-]+) s: ([qv]) of (.+) = (\S+))");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, re)) << r.err;
+  const long step = std::stol(m[1]);
+  const double t = std::stod(m[2]);
+  EXPECT_GT(step, 1);
+  EXPECT_NEAR(t, static_cast<double>(step) * 0.01, 1e-12);
+  EXPECT_TRUE(!std::isfinite(std::stod(m[5])) || std::abs(std::stod(m[5])) > 1000.0) << r.err;
+
+  ASSERT_TRUE(fs::exists(log));
+  EXPECT_FALSE(fs::exists(log + ".tmp"));
+  const LogReader reader(log);
+  EXPECT_FALSE(reader.completed());
+  EXPECT_EQ(reader.numRecords(), step - 1);
+  EXPECT_NE(r.err.find(reader.error()), std::string::npos) << reader.error();
+  EXPECT_EQ(reader.error().rfind("simulation diverged at step " + std::to_string(step) + ",", 0), 0u);
+  // The last good state is in the log and within the guard's limits.
+  const long last = reader.numRecords() - 1;
+  EXPECT_EQ(reader.i64(last, 0), step - 1);
+  for (const LogField& f : reader.layout().fields()) {
+    if (f.type != FieldType::F64) continue;
+    const int i = reader.layout().index(f.name);
+    EXPECT_TRUE(std::isfinite(reader.f64(last, i))) << f.name;
+    if (f.name.rfind("v.", 0) == 0) {
+      EXPECT_LE(std::abs(reader.f64(last, i)), 1000.0) << f.name;
+    }
+  }
+  // Readable by the other commands too; replay reproduces the divergence.
+  const CliRun csv = runCli({"log-csv", log, "--signals", "step,q.base.z"});
+  EXPECT_EQ(csv.status, 0) << csv.err;
+  EXPECT_EQ(lines(csv.out).size(), static_cast<std::size_t>(step));
+  EXPECT_NE(csv.err.find("stopped early"), std::string::npos) << csv.err;
+  const CliRun rep = runCli({"replay", log});
+  EXPECT_EQ(rep.status, 0) << rep.out << rep.err;
+  EXPECT_EQ(rep.out.rfind("identical: " + std::to_string(step - 1) + " steps, then the recorded divergence: " +
+                              reader.error(), 0), 0u) << rep.out;
+}
+
+// =====================================================================================
+// Atomic writes
+
+TEST(SimLog, AKilledRunLeavesNoFileUnderTheFinalName) {
+  const std::string scenario = scenarioCopy(kStand, [](ojson& d) { d["duration"] = 2000.0; });  // 8e6 steps
+  const std::string log = scratchFile("killed.flog");
+  const std::string cmd = "timeout -s KILL 1 " + shellQuote(FULCRUM_CLI) + " simulate " + shellQuote(scenario) +
+                          " --log " + shellQuote(log) + " >/dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 128 + 9) << "the run was expected to be killed";
+  EXPECT_FALSE(fs::exists(log));
+  ASSERT_TRUE(fs::exists(log + ".tmp"));  // the partial file is only under the .tmp name
+  fs::remove(log + ".tmp");
+}
+
+TEST(SimLog, AnUnwritableLogPathIsAOneLineError) {
+  const std::string log = (scratchDir() / "no_such_dir" / "x.flog").string();
+  expectOneLineError(runCli({"simulate", kStand, "--log", log}), 1, {log, "cannot write"});
+}
+
+// =====================================================================================
+// Bad logs
+
+TEST(SimLog, TruncatedAndForeignFilesAreClearErrors) {
+  const std::string log = scratchFile("good.flog");
+  simulateOk({kStand, "--log", log});
+  const std::string bytes = readWhole(log);
+  const LogReader reader(log);
+  const std::size_t R = reader.layout().recordBytes();
+
+  struct Case {
+    std::string name, bytes, message;
+  };
+  std::string version = bytes;
+  version[8] = 99;
+  // Trailer of a complete run: magic, count, run hash, status, error length, length, end magic.
+  std::string trailer = bytes;
+  trailer[bytes.size() - 32] = static_cast<char>(trailer[bytes.size() - 32] ^ 1);  // in the whole-run hash
+  std::string count = bytes;
+  count[bytes.size() - 40] = static_cast<char>(count[bytes.size() - 40] ^ 1);  // in the record count
+  std::string step_hash = bytes;  // a per-step hash no longer chains to the run hash
+  const std::size_t hash_at = reader.recordOffset(99) + 8 * static_cast<std::size_t>(reader.layout().index("hash"));
+  step_hash[hash_at] = static_cast<char>(step_hash[hash_at] ^ 1);
+  std::string step_field = bytes;  // a record out of sequence
+  step_field[reader.recordOffset(10)] = static_cast<char>(step_field[reader.recordOffset(10)] ^ 2);
+  std::string header = bytes;
+  header[41] = '#';  // inside the JSON text
+  const std::vector<Case> cases = {
+      {"mid_record.flog", bytes.substr(0, reader.recordOffset(1234) + R / 2), "truncated at record 1234 of 2000"},
+      {"record_edge.flog", bytes.substr(0, reader.recordOffset(7)), "truncated at record 7 of 2000"},
+      {"no_records.flog", bytes.substr(0, reader.recordOffset(0)), "truncated at record 0 of 2000"},
+      {"in_trailer.flog", bytes.substr(0, bytes.size() - 10), "truncated in the trailer (after record 2000)"},
+      {"in_header.flog", bytes.substr(0, 100), "truncated in the header"},
+      {"in_prefix.flog", bytes.substr(0, 20), "truncated in the prefix"},
+      {"version.flog", version, "log format version 99, this build reads version 1"},
+      {"run_hash.flog", trailer, "corrupt: the whole-run hash"},
+      {"step_hash.flog", step_hash, "corrupt: the whole-run hash"},
+      {"count.flog", count, "corrupt trailer: it counts 2001 records, the file holds 2000"},
+      {"step_field.flog", step_field, "corrupt record 10: step 9, expected 11"},
+      {"header.flog", header, "corrupt header"},
+      {"text.flog", "hello, this is not a log at all\n", "not a Fulcrum log"},
+      {"empty.flog", "", "empty file, not a Fulcrum log"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string path = writeScratch(c.name, c.bytes);
+    expectOneLineError(runCli({"replay", path}), 1, {path + ": " + c.message});
+    expectOneLineError(runCli({"log-csv", path}), 1, {path + ": " + c.message});
+  }
+  // A URDF is not a log; nor is a folder or a missing file.
+  expectOneLineError(runCli({"replay", kBundled}), 1, {kBundled + ": not a Fulcrum log"});
+  expectOneLineError(runCli({"replay", scratchDir().string()}), 1, {"it is a directory"});
+  expectOneLineError(runCli({"replay", scratchFile("missing.flog")}), 1, {"missing.flog: cannot open log: no such file"});
+}
+
+// =====================================================================================
+// Model hash
+
+TEST(SimLog, ModelHashCoversTheFileBytesAndTheModelsNumbers) {
+  const std::string xml = readWhole(kBundled);
+  const Model m1 = robots::loadUrdfString(xml, "a", {true}).model;
+  const Model m2 = robots::loadUrdfString(xml, "b", {true}).model;
+  EXPECT_EQ(modelHash(m1), modelHash(m2));
+  EXPECT_EQ(modelFileHash(xml, m1), modelFileHash(xml, m2));
+  // A comment changes the file hash, not the numbers' hash.
+  const std::string commented = xml + "<!-- edited -->\n";
+  EXPECT_EQ(modelHash(robots::loadUrdfString(commented, "c", {true}).model), modelHash(m1));
+  EXPECT_NE(modelFileHash(commented, m1), modelFileHash(xml, m1));
+  // One ulp of one inertia, an axis sign, a limit, the base kind: each changes it.
+  Model m = m1;
+  m.inertia[1].Ic(1, 1) = std::nextafter(m.inertia[1].Ic(1, 1), 1.0);
+  EXPECT_NE(modelHash(m), modelHash(m1));
+  m = m1;
+  m.axis[2] = -m.axis[2];
+  EXPECT_NE(modelHash(m), modelHash(m1));
+  m = m1;
+  m.limits[0].effort = 21.0;
+  EXPECT_NE(modelHash(m), modelHash(m1));
+  EXPECT_NE(modelHash(robots::loadUrdfString(xml, "d", {false}).model), modelHash(m1));
+}
+
+TEST(SimLog, ReplayWithAnEditedUrdfNamesBothHashes) {
+  const std::string dir = scratchFile("edited_model");
+  fs::create_directories(dir);
+  const std::string urdf = dir + "/robot.urdf";
+  const std::string xml = readWhole(kBundled);
+  writeBytes(urdf, xml);
+  const std::string scenario = scenarioCopy(kStand, [](ojson& d) { d["duration"] = 0.05; }, urdf);
+  const std::string log = scratchFile("model.flog");
+  simulateOk({scenario, "--log", log});
+  const std::uint64_t logged = LogReader(log).modelHash();
+  ASSERT_EQ(logged, modelFileHash(xml, robots::loadUrdfString(xml, urdf, {true}).model));
+  EXPECT_EQ(runCli({"replay", log}).status, 0);
+
+  // Heavier upper link.
+  const std::string heavier = std::regex_replace(xml, std::regex(R"(<mass value="2.0"/>)"), R"(<mass value="2.1"/>)");
+  ASSERT_NE(heavier, xml);
+  writeBytes(urdf, heavier);
+  const std::uint64_t now = modelFileHash(heavier, robots::loadUrdfString(heavier, urdf, {true}).model);
+  expectOneLineError(runCli({"replay", log}), 1,
+                     {log, "model hash mismatch", hexOf(logged), hexOf(now), urdf, "numbers changed"});
+  // Only a comment added.
+  const std::string commented = xml + "<!-- edited after logging -->\n";
+  writeBytes(urdf, commented);
+  const std::uint64_t now2 = modelFileHash(commented, robots::loadUrdfString(commented, urdf, {true}).model);
+  expectOneLineError(runCli({"replay", log}), 1, {log, "model hash mismatch", hexOf(logged), hexOf(now2), "URDF text changed"});
+  // Gone.
+  fs::remove(urdf);
+  expectOneLineError(runCli({"replay", log}), 1, {log, urdf, "no such file"});
+}
+
+// =====================================================================================
+// Bad scenarios
+
+struct BadScenario {
+  std::string file;  // tests/data/sim/
+  std::vector<std::string> culprits;
+};
+
+std::ostream& operator<<(std::ostream& o, const BadScenario& c) { return o << c.file; }
+
+class SimLogBadScenario : public ::testing::TestWithParam<BadScenario> {};
+
+TEST_P(SimLogBadScenario, IsAOneLineErrorNamingTheFileAndTheKey) {
+  const BadScenario& c = GetParam();
+  const std::string path = testData("sim/" + c.file);
+  const CliRun r = runCli({"simulate", path, "--log", scratchFile("never.flog")});
+  std::vector<std::string> culprits = c.culprits;
+  culprits.push_back(path + ": ");
+  expectOneLineError(r, 1, culprits);
+  EXPECT_EQ(r.out, "");
+  // The library says the same.
+  try {
+    ScenarioRun run(loadScenarioFile(path));
+    ADD_FAILURE() << "no error for " << c.file;
+  } catch (const ScenarioError& e) {
+    for (const std::string& k : c.culprits) EXPECT_NE(std::string(e.what()).find(k), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, SimLogBadScenario,
+    ::testing::Values(
+        BadScenario{"bad_unknown_key.json", {"durration: unknown key 'durration'"}},
+        BadScenario{"bad_sole_key.json", {"soles[0].lenght: unknown key 'lenght'"}},
+        BadScenario{"bad_contact_key.json", {"soles[0].contact.stifness: unknown key 'stifness'"}},
+        BadScenario{"bad_grid.json", {"soles[0].nx", "2..64", "got 1"}},
+        BadScenario{"bad_integrator.json", {"integrator: unknown integrator 'euler'"}},
+        BadScenario{"bad_dt.json", {"dt: must be positive, got -0.001"}},
+        BadScenario{"bad_duration_type.json", {"duration: expected a number, got a string"}},
+        BadScenario{"bad_mode.json", {"actuators[0].mode: unknown mode 'impedance'"}},
+        BadScenario{"bad_actuator_joint.json", {"actuators[0].joint: unknown joint 'hip'"}},
+        BadScenario{"bad_initial_joint.json", {"initial.q: unknown joint 'hip'"}},
+        BadScenario{"bad_sole_frame.json", {"soles[0].frame: unknown frame 'toe'"}},
+        BadScenario{"bad_sole_fixed_base.json", {"soles[0].frame", "welded to the world"}},
+        BadScenario{"bad_ground_type.json", {"ground.type: unknown ground type 'bumpy'"}},
+        BadScenario{"bad_command_joint.json", {"commands[0].joint: joint 'ankle' has no actuator"}},
+        BadScenario{"bad_wrench_link.json", {"external_wrenches[0].link", "welded to the world"}},
+        BadScenario{"bad_force_length.json", {"external_wrenches[0].force: expected 3 numbers, got 2"}},
+        BadScenario{"bad_model_missing.json", {"model: ", "no_such_robot.urdf: cannot open URDF file: no such file"}},
+        BadScenario{"bad_base_fixed.json", {"initial.base", "fixed base"}},
+        BadScenario{"bad_stiffness_nan.json", {"soles[0].contact.stiffness: expected a number, got null"}},
+        BadScenario{"bad_json.json", {"invalid JSON", "line 2"}},
+        BadScenario{"bad_empty.json", {"scenario file is empty"}}),
+    [](const ::testing::TestParamInfo<BadScenario>& info) {
+      std::string n = info.param.file.substr(0, info.param.file.find('.'));
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+TEST(SimLog, MissingScenarioAndUsageErrors) {
+  expectOneLineError(runCli({"simulate", scratchFile("none.json")}), 1, {"none.json: cannot open scenario: no such file"});
+  expectOneLineError(runCli({"simulate"}), 2, {"scenario"});
+  expectOneLineError(runCli({"replay"}), 2, {"log"});
+  expectOneLineError(runCli({"simulat", kStand}), 2, {"unknown command 'simulat'", "simulate"});
+}
+
+}  // namespace
+}  // namespace fulcrum::test
