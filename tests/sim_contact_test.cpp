@@ -8,6 +8,7 @@
 // the output of the code under test.
 #include <atomic>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -15,6 +16,8 @@
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include "engine/sim/world.h"
 #include "test_util.h"
@@ -785,6 +788,162 @@ TEST(SimContact, DivergenceGuardAbsurdStiffness) {
     World w(model, std::make_shared<sim::StaticGround>(), {boxSole(2, 2, cp)}, {}, cfg);
     w.reset(floatingQ(Vec3(0, 0, 0.001), Mat3::Identity()), VecX::Zero(6));
     expectDivergence(w, std::string("k = 1e12 N/m, ") + sim::integratorName(integ));
+  }
+}
+
+// ----------------------------------------------------------------------------
+// Stable time step of the standing box (docs/contact.md).
+// ----------------------------------------------------------------------------
+
+// Linearises the standing box about its settled equilibrium (central
+// differences of contact + ABA in the tangent space, anchors frozen), then finds
+// the largest dt for which the explicit integrators' linear maps are stable:
+//   semi-implicit Euler  [[I + h^2 K, h (I + h C)], [h K, I + h C]]  (spectral radius <= 1)
+//   RK4                  |1 + z + z^2/2 + z^3/6 + z^4/24| <= 1,  z = h lambda(A)
+// and checks the World against it: stable (the perturbation decays) 3 % below,
+// unstable (it grows) 3 % above.
+TEST(SimContact, StableTimeStepMatchesLinearAnalysis) {
+  const BoxSpec bs;
+  const Model model = floatingBox(bs);
+  const sim::SoleSpec sole = boxSole(2, 2);  // the default sole
+  auto ground = std::make_shared<sim::StaticGround>();
+  WorldConfig cfg0;
+  cfg0.dt = 1e-4;
+  World w0(model, ground, {sole}, {}, cfg0);
+  w0.reset(floatingQ(Vec3(0, 0, -bs.m * g0 / (4 * sole.params.stiffness)), Mat3::Identity()), VecX::Zero(6));
+  for (int i = 0; i < 20000; ++i) w0.step();
+  const VecX q0 = w0.state().q;
+  const std::vector<sim::ContactPointState> anchors = w0.state().contact;
+  Data d(model);
+  std::vector<Force> fext(model.nb);
+  std::vector<sim::SoleWrench> out(1);
+  const VecX tau = VecX::Zero(6);
+  auto acc = [&](const VecX& dq, const VecX& v) {
+    std::vector<sim::ContactPointState> pts = anchors;
+    forwardKinematics(model, d, integrate(model, q0, dq, 1.0), v);
+    w0.contact().compute(model, d, *ground, 0.0, pts, false, fext, out);
+    return VecX(abaWithKinematics(model, d, v, tau, &fext));
+  };
+  MatX K(6, 6), C(6, 6);
+  const double e = 1e-7;
+  for (int j = 0; j < 6; ++j) {
+    VecX dx = VecX::Zero(6);
+    dx[j] = e;
+    K.col(j) = (acc(dx, VecX::Zero(6)) - acc(-dx, VecX::Zero(6))) / (2 * e);
+    C.col(j) = (acc(VecX::Zero(6), dx) - acc(VecX::Zero(6), -dx)) / (2 * e);
+  }
+  MatX A = MatX::Zero(12, 12);
+  A.topRightCorner(6, 6).setIdentity();
+  A.bottomLeftCorner(6, 6) = K;
+  A.bottomRightCorner(6, 6) = C;
+  const Eigen::VectorXcd lam = Eigen::EigenSolver<MatX>(A).eigenvalues();
+  ASSERT_LT(lam.real().maxCoeff(), 0.0);  // the continuous system is stable
+  const MatX I6 = MatX::Identity(6, 6);
+  auto rho = [&](sim::Integrator integ, double h) {
+    if (integ == sim::Integrator::RK4) {
+      double r = 0.0;
+      for (int i = 0; i < lam.size(); ++i) {
+        const std::complex<double> z = h * lam[i];
+        r = std::max(r, std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0));
+      }
+      return r;
+    }
+    MatX M(12, 12);
+    M << I6 + h * h * K, h * (I6 + h * C), h * K, I6 + h * C;
+    return Eigen::EigenSolver<MatX>(M).eigenvalues().cwiseAbs().maxCoeff();
+  };
+  for (sim::Integrator integ : {sim::Integrator::SemiImplicitEuler, sim::Integrator::RK4}) {
+    double h = 1e-5;
+    while (rho(integ, h * 1.0005) <= 1.0) h *= 1.0005;
+    const double limit = h;
+    std::printf("standing box, default sole: %s linear stability limit dt = %.4g ms (fastest eigenvalue %.1f /s); "
+                "spectral radius at 1.03x: %.5f\n",
+                sim::integratorName(integ), limit * 1e3, lam.cwiseAbs().maxCoeff(), rho(integ, 1.03 * limit));
+    for (double factor : {0.97, 1.03}) {
+      WorldConfig cfg;
+      cfg.dt = factor * limit;
+      cfg.integrator = integ;
+      World w(model, ground, {sole}, {}, cfg);
+      VecX v0 = VecX::Zero(6);
+      v0 << 0.02, -0.02, 0.01, 0.002, 0.0, 0.002;  // a kick small enough not to slip
+      w.reset(q0, v0);
+      double vmax_late = 0.0;
+      long not_stuck = 0;  // steps with a point slipping or lifted
+      bool diverged = false;
+      const int n = static_cast<int>(2.0 / cfg.dt);
+      try {
+        for (int i = 0; i < n; ++i) {
+          w.step();
+          if (w.soleWrenches()[0].status != FootContact::Touching) ++not_stuck;
+          if (i > n / 2) vmax_late = std::max(vmax_late, w.state().v.cwiseAbs().maxCoeff());
+        }
+      } catch (const sim::SimulationError&) {
+        diverged = true;
+      }
+      SCOPED_TRACE(std::string(sim::integratorName(integ)) + " at " + std::to_string(factor) + " x the linear limit");
+      if (factor < 1.0) {
+        // Stable: the kick decays with every point stuck.
+        EXPECT_FALSE(diverged);
+        EXPECT_EQ(not_stuck, 0);
+        EXPECT_LT(vmax_late, 1e-6);
+      } else {
+        // Unstable: the rocking mode grows until the Coulomb limit caps the
+        // tangential springs; the box then creeps, sliding, instead of standing.
+        EXPECT_TRUE(diverged || not_stuck > n / 2) << not_stuck << " of " << n << " steps not stuck";
+      }
+    }
+  }
+}
+
+// The measurement quoted in docs/contact.md (run it with
+// --gtest_also_run_disabled_tests --gtest_filter=*MeasureLargestStableDt*):
+// bisection on dt for the standing box (kicked as above, 2 s), stable = the
+// kick decays below 1e-6 with every point stuck at every step.
+bool standsStill(const Model& model, const sim::SoleSpec& sole, const BoxSpec& bs, sim::Integrator integ, double dt) {
+  WorldConfig cfg;
+  cfg.dt = dt;
+  cfg.integrator = integ;
+  World w(model, std::make_shared<sim::StaticGround>(), {sole}, {}, cfg);
+  VecX v0 = VecX::Zero(6);
+  v0 << 0.02, -0.02, 0.01, 0.002, 0.0, 0.002;
+  const int N = sole.nx * sole.ny;
+  w.reset(floatingQ(Vec3(0, 0, -bs.m * g0 / (N * sole.params.stiffness)), Mat3::Identity()), v0);
+  const int n = static_cast<int>(2.0 / dt);
+  try {
+    for (int i = 0; i < n; ++i) {
+      w.step();
+      if (i > 0 && w.soleWrenches()[0].status != FootContact::Touching) return false;
+    }
+  } catch (const sim::SimulationError&) {
+    return false;
+  }
+  return w.state().v.cwiseAbs().maxCoeff() < 1e-6;
+}
+
+TEST(SimContact, DISABLED_MeasureLargestStableDt) {
+  for (int grid : {2, 3}) {
+    for (double mass : {2.0, 20.0}) {
+      BoxSpec bs;
+      bs.m = mass;
+      const Model model = floatingBox(bs);
+      const sim::SoleSpec sole = boxSole(grid, grid);
+      for (sim::Integrator integ : {sim::Integrator::SemiImplicitEuler, sim::Integrator::RK4}) {
+        double lo = 1e-4, hi = 0.0;
+        for (double dt = 1e-4; dt < 0.05; dt *= 1.05) {
+          if (!standsStill(model, sole, bs, integ, dt)) {
+            hi = dt;
+            break;
+          }
+          lo = dt;
+        }
+        for (int it = 0; it < 20 && hi > 0.0; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (standsStill(model, sole, bs, integ, mid) ? lo : hi) = mid;
+        }
+        std::printf("box %.0f kg, %dx%d sole (k = %.0f N/m per point): %s largest stable dt = %.4g ms\n", mass, grid,
+                    grid, sole.params.stiffness, sim::integratorName(integ), lo * 1e3);
+      }
+    }
   }
 }
 
