@@ -17,9 +17,10 @@ add_executable(fulcrum
   fulcrum/evaluate.cpp
   fulcrum/commands.cpp
   fulcrum/sim_commands.cpp
+  fulcrum/bode_command.cpp
 )
 target_link_libraries(fulcrum PRIVATE
-  fulcrum::engine fulcrum::robots fulcrum::sim_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+  fulcrum::engine fulcrum::robots fulcrum::sim_io fulcrum::control CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(fulcrum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fulcrum PRIVATE
   FULCRUM_BUNDLED_ROBOT="${PROJECT_SOURCE_DIR}/robots/models/pendulum_foot.urdf")

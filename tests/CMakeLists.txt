@@ -71,3 +71,8 @@ fulcrum_add_test(test_control_tf control_tf_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_sim_log sim_log_test.cpp LIBS fulcrum::sim_io nlohmann_json::nlohmann_json PREFIX "test_sim_log.")
 add_dependencies(test_sim_log fulcrum)
 target_compile_definitions(test_sim_log PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# `fulcrum bode` (docs/control.md).
+fulcrum_add_test(test_bode_cli bode_cli_test.cpp LIBS fulcrum::control PREFIX "test_bode_cli.")
+add_dependencies(test_bode_cli fulcrum)
+target_compile_definitions(test_bode_cli PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

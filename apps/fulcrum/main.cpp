@@ -6,6 +6,7 @@
 //   fulcrum simulate SCENARIO.json [--log OUT.flog] [--checkpoint-at K --checkpoint FILE] [--resume FILE]
 //   fulcrum replay LOG.flog
 //   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE]
+//   fulcrum bode --controller 1dof|2dof --ke K [--freqs F1,F2,...] [--plot FILE.svg]
 //
 // Every failure prints one line "fulcrum: error: ..." on stderr and exits with
 // 1 (bad file or input) or 2 (bad command line). See docs/cli.md.
@@ -21,6 +22,7 @@
 #include "engine/version.h"
 #include "fulcrum/commands.h"
 #include "fulcrum/common.h"
+#include "fulcrum/bode_command.h"
 #include "fulcrum/sim_commands.h"
 
 namespace {
@@ -56,13 +58,14 @@ int run(int argc, char** argv) {
   CLI::App* demo = app.add_subcommand("demo", "Info and the dynamics of one state of the bundled robot.");
 
   SimCommands sim(app);  // simulate, replay, log-csv (docs/logs.md)
+  BodeCommand bode(app);  // bode (docs/control.md)
 
   // CLI11 would call a mistyped command a missing one: name it instead.
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string cmd = argv[1];
-    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && !SimCommands::isCommand(cmd))
+    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && !SimCommands::isCommand(cmd))
       return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, " +
-                                     SimCommands::names() + "; run 'fulcrum --help')");
+                                     SimCommands::names() + ", bode; run 'fulcrum --help')");
   }
   try {
     app.parse(argc, argv);
@@ -75,6 +78,7 @@ int run(int argc, char** argv) {
   if (*dyn) return runDynamics(dyn_opt);
   if (*demo) return runDemo();
   if (sim.parsed()) return sim.run();
+  if (bode.parsed()) return bode.run();
   return fail(kExitBadUsage, "no command given (run 'fulcrum --help' for usage)");
 }
 
