@@ -18,3 +18,11 @@ target_link_libraries(fulcrum_bench_scaling PRIVATE fulcrum::engine benchmark::b
 foreach(t fulcrum_bench_algorithms fulcrum_bench_scaling)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# World::step() on standing humanoids (shared G1, H1; skipped when absent) and the
+# bundled pendulum, with its contact / kinematics / ABA split (docs/simulation.md).
+add_executable(fulcrum_bench_step bench_step.cpp)
+target_link_libraries(fulcrum_bench_step PRIVATE fulcrum::engine fulcrum::robots benchmark::benchmark)
+target_compile_definitions(fulcrum_bench_step PRIVATE FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}"
+                           FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(fulcrum_bench_step PRIVATE ${PROJECT_SOURCE_DIR})
