@@ -24,7 +24,9 @@ Poly polyPow(const Poly& p, int n) {
   return r;
 }
 
-std::vector<double> parseList(const std::string& s, const std::string& what) {
+}  // namespace
+
+std::vector<double> parseNumberList(const std::string& s, const std::string& what) {
   std::vector<double> out;
   std::stringstream ss(s);
   std::string item;
@@ -42,8 +44,6 @@ std::vector<double> parseList(const std::string& s, const std::string& what) {
   if (out.empty()) throw std::invalid_argument(what + ": no coefficients");
   return out;
 }
-
-}  // namespace
 
 Poly polyMul(const Poly& a, const Poly& b) {
   Poly r(a.size() + b.size() - 1, 0.0);
@@ -117,16 +117,16 @@ std::string TransferFunction::str() const {
 
 TransferFunction parseTransferFunction(const std::string& text) {
   if (text.rfind("pi:", 0) == 0) {
-    const auto v = parseList(text.substr(3), "pi");
+    const auto v = parseNumberList(text.substr(3), "pi");
     if (v.size() != 2) throw std::invalid_argument("pi: expected 'pi:kp,ki'");
     return TransferFunction::pi(v[0], v[1]);
   }
   if (text.rfind("num:", 0) == 0) {
     const size_t sep = text.find(";den:");
     if (sep == std::string::npos) throw std::invalid_argument("'" + text + "': expected 'num:c0,c1,...;den:d0,d1,...'");
-    return TransferFunction(parseList(text.substr(4, sep - 4), "num"), parseList(text.substr(sep + 5), "den"));
+    return TransferFunction(parseNumberList(text.substr(4, sep - 4), "num"), parseNumberList(text.substr(sep + 5), "den"));
   }
-  const auto v = parseList(text, "gain");
+  const auto v = parseNumberList(text, "gain");
   if (v.size() != 1) throw std::invalid_argument("'" + text + "': expected a number, 'pi:kp,ki' or 'num:...;den:...'");
   return TransferFunction::constant(v[0]);
 }

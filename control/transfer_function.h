@@ -44,6 +44,10 @@ class TransferFunction {
   Poly num_, den_;
 };
 
+// Parses "1,2.5,3" into finite numbers; throws std::invalid_argument naming `what`
+// and the bad item.
+std::vector<double> parseNumberList(const std::string& text, const std::string& what);
+
 // Parses "0.3", "pi:kp,ki", or "num:c0,c1,...;den:d0,d1,..." (ascending powers).
 TransferFunction parseTransferFunction(const std::string& text);
 

@@ -27,21 +27,13 @@ control::TransferFunction parseTf(const std::string& text, const std::string& op
 
 std::vector<double> parseFreqs(const std::string& text) {
   std::vector<double> f;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
-      throw UsageError("--freqs: '" + item + "' is not a number");
-    }
-    if (used != item.size() || !std::isfinite(x) || x <= 0.0)
-      throw UsageError("--freqs: '" + item + "' is not a positive frequency");
-    f.push_back(x);
+  try {
+    f = control::parseNumberList(text, "--freqs");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
-  if (f.empty()) throw UsageError("--freqs: no frequencies");
+  for (double x : f)
+    if (x <= 0.0) throw UsageError("--freqs: " + fmt(x) + " is not a positive frequency");
   return f;
 }
 

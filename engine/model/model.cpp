@@ -18,14 +18,16 @@ const char* jointTypeName(JointType t) {
   return "unknown";
 }
 
-namespace {
-
-std::string num(double x) {
+std::string formatNumber(double x) {
   std::ostringstream s;
   s.precision(17);
   s << x;
   return s.str();
 }
+
+namespace {
+
+std::string num(double x) { return formatNumber(x); }
 
 bool finite(const Transform& X) { return X.R.allFinite() && X.p.allFinite(); }
 

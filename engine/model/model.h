@@ -34,6 +34,9 @@ enum class JointType : unsigned char { Fixed, Revolute, Continuous, Prismatic, F
 
 const char* jointTypeName(JointType t);
 
+// A double as text that reads back to the same value (17 significant digits), for messages.
+std::string formatNumber(double x);
+
 struct JointLimits {
   double lower = -std::numeric_limits<double>::infinity();
   double upper = std::numeric_limits<double>::infinity();

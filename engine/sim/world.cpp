@@ -40,12 +40,7 @@ std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h) {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+std::string num(double x) { return formatNumber(x); }
 
 // Name of configuration / velocity entry k.
 std::string qName(const Model& m, int k, bool velocity) {
