@@ -19,7 +19,7 @@ foreach(t fulcrum_bench_algorithms fulcrum_bench_scaling)
   target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
 
-# World::step() on standing humanoids (shared G1, H1; skipped when absent) and the
+# World::step() on a standing humanoid (shared G1; skipped when absent) and the
 # bundled pendulum, with its contact / kinematics / ABA split (docs/simulation.md).
 add_executable(fulcrum_bench_step bench_step.cpp)
 target_link_libraries(fulcrum_bench_step PRIVATE fulcrum::engine fulcrum::robots benchmark::benchmark)

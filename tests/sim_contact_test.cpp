@@ -191,6 +191,10 @@ void checkEquilibrium(const EquilibriumCase& c) {
   EXPECT_NEAR(sw.cop_world.x(), com.x(), 1e-7);
   EXPECT_NEAR(sw.cop_world.y(), com.y(), 1e-7);
 
+  std::printf("equilibrium %dx%d, CoM (%.3f, %.3f), %.0f kg: |F_n - W|/W = %.2e, mean depth %.6g m (W/(N k) = %.6g), "
+              "|ZMP - CoM projection| = %.2e m, tilt (%.4g, %.4g) mrad\n",
+              c.nx, c.ny, c.box.cx, c.box.cy, c.box.m, std::abs(sw.normal_force - W) / W, mean_depth, d0,
+              (ft.zmp_world - com).head<2>().norm(), 1e3 * R(2, 1), 1e3 * R(0, 2));
   // Tilt from the moment balance about the sole centre, linearised:
   //   k_e,pitch theta_y = W (cx + h theta_y)  =>  theta_y = W cx / (k_e,pitch - W h)
   //   k_e,roll  theta_x = W (-cy + h theta_x) =>  theta_x = -W cy / (k_e,roll - W h)
@@ -382,6 +386,8 @@ TEST(SimContact, InclineSticksBelowFrictionAngle) {
     const InclineResult r = runIncline(theta, mu, 1.0);
     // Stuck: only the tangential springs' deflection, m g sin(theta) / (N k_t).
     const double defl = 2.0 * g0 * std::sin(theta) / (4 * 2.0e4);
+    std::printf("incline %.2f deg, mu %.2f (atan mu = %.2f deg): displacement after 1 s %.4g m (m g sin / (N k_t) = %.4g m)\n",
+                theta * 180 / M_PI, mu, phi * 180 / M_PI, r.s_end, defl);
     EXPECT_NEAR(r.s_end, defl, 0.05 * defl);
     EXPECT_LT(std::abs(r.s_end), 2e-4);
     EXPECT_LT(std::abs(r.sdot_end), 1e-6);
@@ -405,6 +411,8 @@ TEST(SimContact, InclineSlidesAboveFrictionAngle) {
     }
     const Vec3 x = A.ldlt().solve(b);
     const double a_expected = g0 * (std::sin(theta) - mu * std::cos(theta));
+    std::printf("incline %.2f deg, mu %.2f: fitted acceleration %.6g m/s^2 (g (sin - mu cos) = %.6g), error %.3g %%\n",
+                theta * 180 / M_PI, mu, x[2], a_expected, 100 * (x[2] / a_expected - 1));
     EXPECT_NEAR(x[2], a_expected, 0.005 * a_expected);
     EXPECT_EQ(r.status_end, FootContact::Sliding);
     EXPECT_GT(r.sdot_end, 0.0);
