@@ -23,6 +23,11 @@
 #include "test_util.h"
 
 // --- allocation counting (global operator new replaced in this binary) -------
+// GCC 12 flags free() in the replaced operator delete as mismatched with the
+// (replaced, malloc-based) operator new once both are inlined: a false positive.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 namespace {
 std::atomic<long> g_allocs{0};
 std::atomic<bool> g_counting{false};
@@ -539,7 +544,9 @@ TEST(SimContact, MomentumLawsAlongContactTrajectory) {
     w.contact().compute(model, d, *ground, st.t, pts, false, fext, out);
     // After the start-up transient (the box starts at rest on the accelerating
     // floor and briefly slips), every point is in contact and sticks.
-    if (st.t > 0.1) ASSERT_EQ(out[0].status, FootContact::Touching) << "t = " << st.t;
+    if (st.t > 0.1) {
+      ASSERT_EQ(out[0].status, FootContact::Touching) << "t = " << st.t;
+    }
     const Vec3 F = out[0].force_world;
     const Vec3 n_O = out[0].wrench_world.ang();  // contact torque about the world origin
     dp_expected[k] = d.mass * model.gravity + F;
