@@ -76,3 +76,6 @@ target_compile_definitions(test_sim_log PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcr
 fulcrum_add_test(test_bode_cli bode_cli_test.cpp LIBS fulcrum::control PREFIX "test_bode_cli.")
 add_dependencies(test_bode_cli fulcrum)
 target_compile_definitions(test_bode_cli PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# Seeded sensor noise (docs/simulation.md).
+fulcrum_add_test(test_sim_noise sim_noise_test.cpp PREFIX "test_sim_noise.")

@@ -563,6 +563,7 @@ std::string encodeCheckpoint(const Checkpoint& c) {
   for (double x : s.commands.value) put<double>(o, x);
   for (double x : s.commands.rate) put<double>(o, x);
   vec(s.controller.data(), s.controller.size());
+  put<std::uint64_t>(o, s.rng);
   put<std::uint64_t>(o, fnv1a(o.data(), o.size()));
   return o;
 }
@@ -618,6 +619,7 @@ Checkpoint decodeCheckpoint(const std::string& bytes, const std::string& source)
   n = count();
   s.controller.resize(n);
   for (double& x : s.controller) x = f64();
+  s.rng = u64();
   const std::size_t body = at;
   const std::uint64_t sum = u64();
   if (at != S) fail("corrupt checkpoint: " + std::to_string(S - at) + " bytes after the end");

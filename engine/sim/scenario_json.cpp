@@ -203,7 +203,7 @@ Scenario parseScenario(const ojson& doc, const std::string& source, const std::s
   if (!doc.is_object()) r.fail("", "expected a JSON object, got " + describe(doc));
   onlyKeys(r, doc, "",
            {"description", "model", "floating", "dt", "control_every", "integrator", "duration", "max_velocity",
-            "max_position", "zmp_min_force", "ground", "soles", "actuators", "commands", "initial",
+            "max_position", "zmp_min_force", "sensor_noise", "ground", "soles", "actuators", "commands", "initial",
             "external_wrenches"});
   Scenario s;
   s.path = source;
@@ -233,6 +233,19 @@ Scenario parseScenario(const ojson& doc, const std::string& source, const std::s
   if (const ojson* x = find(doc, "max_velocity")) c.max_velocity = positive(r, *x, "max_velocity");
   if (const ojson* x = find(doc, "max_position")) c.max_position = positive(r, *x, "max_position");
   if (const ojson* x = find(doc, "zmp_min_force")) c.zmp_min_force = nonNegative(r, *x, "zmp_min_force");
+  if (const ojson* x = find(doc, "sensor_noise")) {
+    const std::string w = "sensor_noise";
+    if (!x->is_object()) r.fail(w, "expected an object, got " + describe(*x));
+    onlyKeys(r, *x, w, {"encoder_position", "encoder_velocity", "gyro", "force", "torque", "seed"});
+    SensorNoise& n = c.noise;
+    if (const ojson* y = find(*x, "encoder_position")) n.encoder_position = nonNegative(r, *y, join(w, "encoder_position"));
+    if (const ojson* y = find(*x, "encoder_velocity")) n.encoder_velocity = nonNegative(r, *y, join(w, "encoder_velocity"));
+    if (const ojson* y = find(*x, "gyro")) n.gyro = nonNegative(r, *y, join(w, "gyro"));
+    if (const ojson* y = find(*x, "force")) n.force = nonNegative(r, *y, join(w, "force"));
+    if (const ojson* y = find(*x, "torque")) n.torque = nonNegative(r, *y, join(w, "torque"));
+    if (const ojson* y = find(*x, "seed"))
+      n.seed = static_cast<std::uint64_t>(integer(r, *y, join(w, "seed"), 0, 9007199254740991LL));
+  }
   s.duration = positive(r, required(r, doc, "", "duration"), "duration");
   const double n = std::ceil(s.duration / c.dt - 1e-9);
   if (n > static_cast<double>(kMaxSteps)) r.fail("duration", "needs more than 1e9 steps of dt = " + shortest(c.dt));

@@ -42,6 +42,20 @@ namespace {
 
 std::string num(double x) { return formatNumber(x); }
 
+// SplitMix64 step and a standard normal draw (Box-Muller) from two of them.
+std::uint64_t splitmix(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+double gaussian(std::uint64_t& state) {
+  const double u1 = (static_cast<double>(splitmix(state) >> 11) + 0.5) * 0x1.0p-53;  // (0, 1)
+  const double u2 = static_cast<double>(splitmix(state) >> 11) * 0x1.0p-53;          // [0, 1)
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
 // Name of configuration / velocity entry k.
 std::string qName(const Model& m, int k, bool velocity) {
   if (m.floating && k < (velocity ? 6 : 7)) {
@@ -115,6 +129,12 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
   state_.contact.assign(contact_.numPoints(), ContactPointState());
   state_.commands.value.assign(actuators_.size(), 0.0);
   state_.commands.rate.assign(actuators_.size(), 0.0);
+  state_.rng = config_.noise.seed;
+  if (!(config_.noise.encoder_position >= 0.0) || !(config_.noise.encoder_velocity >= 0.0) ||
+      !(config_.noise.gyro >= 0.0) || !(config_.noise.force >= 0.0) || !(config_.noise.torque >= 0.0) ||
+      !std::isfinite(config_.noise.encoder_position + config_.noise.encoder_velocity + config_.noise.gyro +
+                     config_.noise.force + config_.noise.torque))
+    throw std::invalid_argument("world: sensor noise standard deviations must be finite and >= 0");
   sensors_.q = VecX::Zero(model_.njoints);
   sensors_.v = VecX::Zero(model_.njoints);
   sensors_.ft.assign(contact_.soles().size(), ForceTorqueReading());
@@ -149,6 +169,7 @@ void World::reset(const VecX& q, const VecX& v) {
   for (ContactPointState& c : state_.contact) c = ContactPointState();
   std::fill(state_.commands.value.begin(), state_.commands.value.end(), 0.0);
   std::fill(state_.commands.rate.begin(), state_.commands.rate.end(), 0.0);
+  state_.rng = config_.noise.seed;
 }
 
 void World::applyExternalWrench(int body, const Force& f) {
@@ -241,6 +262,41 @@ void World::readSensors() {
     if (r.valid_zmp) {
       r.zmp_sole = Vec3(-G.ang().y() / r.normal_force, G.ang().x() / r.normal_force, 0.0);
       r.zmp_world = (X_WF * X_FS).actPoint(r.zmp_sole);
+    } else {
+      r.zmp_sole.setZero();
+      r.zmp_world.setZero();
+    }
+  }
+  if (config_.noise.any()) addSensorNoise();
+}
+
+void World::addSensorNoise() {
+  const SensorNoise& n = config_.noise;
+  std::uint64_t& g = state_.rng;
+  for (int j = 0; j < model_.njoints; ++j) {
+    if (n.encoder_position > 0) sensors_.q[j] += n.encoder_position * gaussian(g);
+    if (n.encoder_velocity > 0) sensors_.v[j] += n.encoder_velocity * gaussian(g);
+  }
+  if (n.gyro > 0)
+    for (int k = 0; k < 3; ++k) sensors_.base_angular_velocity[k] += n.gyro * gaussian(g);
+  for (ForceTorqueReading& r : sensors_.ft) {
+    if (n.torque > 0)
+      for (int k = 0; k < 3; ++k) r.wrench_sensor.m[k] += n.torque * gaussian(g);
+    if (n.force > 0)
+      for (int k = 3; k < 6; ++k) r.wrench_sensor.m[k] += n.force * gaussian(g);
+  }
+  // The ZMP is what the robot computes from its (noisy) reading.
+  for (size_t s = 0; s < contact_.soles().size(); ++s) {
+    const Sole& sole = contact_.soles()[s];
+    const Frame& F = model_.frames[sensor_frame_[s]];
+    ForceTorqueReading& r = sensors_.ft[s];
+    const Transform X_FS = F.placement.inverse() * sole.sole_in_body;
+    const Force G = X_FS.actInv(Force(Vec6(-r.wrench_sensor.m)));
+    r.normal_force = G.lin().z();
+    r.valid_zmp = r.normal_force > config_.zmp_min_force;
+    if (r.valid_zmp) {
+      r.zmp_sole = Vec3(-G.ang().y() / r.normal_force, G.ang().x() / r.normal_force, 0.0);
+      r.zmp_world = (data_.oMi[sole.body] * F.placement * X_FS).actPoint(r.zmp_sole);
     } else {
       r.zmp_sole.setZero();
       r.zmp_world.setZero();
@@ -354,6 +410,7 @@ std::uint64_t World::stateHash() const {
   }
   h = fnv1a(state_.commands.value.data(), sizeof(double) * state_.commands.value.size(), h);
   h = fnv1a(state_.commands.rate.data(), sizeof(double) * state_.commands.rate.size(), h);
+  h = fnv1a(&state_.rng, sizeof(state_.rng), h);
   if (controller_) {
     std::vector<double> c;
     controller_->saveState(c);

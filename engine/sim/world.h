@@ -82,6 +82,19 @@ class Controller {
 enum class Integrator : unsigned char { SemiImplicitEuler = 0, RK4 = 1 };
 const char* integratorName(Integrator i);
 
+// Optional sensor noise: zero-mean Gaussian with these standard deviations,
+// drawn from a seeded SplitMix64 generator whose state is part of SimState (so
+// runs, replays and checkpoints reproduce it). All zero by default.
+struct SensorNoise {
+  double encoder_position = 0.0;  // [rad or m]
+  double encoder_velocity = 0.0;  // [rad/s or m/s]
+  double gyro = 0.0;              // [rad/s], per axis
+  double force = 0.0;             // [N], per axis of the F/T sensors
+  double torque = 0.0;            // [N m], per axis of the F/T sensors
+  std::uint64_t seed = 0;
+  bool any() const { return encoder_position > 0 || encoder_velocity > 0 || gyro > 0 || force > 0 || torque > 0; }
+};
+
 struct WorldConfig {
   double dt = 2.5e-4;             // physics step [s]
   int control_every = 4;          // controller period in physics steps (1 kHz at dt = 0.25 ms)
@@ -89,6 +102,7 @@ struct WorldConfig {
   double max_velocity = 1.0e3;    // divergence guard [rad/s or m/s]
   double max_position = 1.0e4;    // divergence guard on |q| entries [m or rad]
   double zmp_min_force = 1.0;     // [N] below which the ZMP is not reported
+  SensorNoise noise;
 };
 
 // Everything that evolves: a checkpoint is a copy of this.
@@ -99,6 +113,7 @@ struct SimState {
   std::vector<ContactPointState> contact;
   Commands commands;
   std::vector<double> controller;
+  std::uint64_t rng = 0;          // sensor-noise generator state (SplitMix64)
 };
 
 class World {
@@ -146,6 +161,7 @@ class World {
  private:
   void evaluate(const VecX& q, const VecX& v, double t, bool update_anchors, VecX& qdd);
   void readSensors();
+  void addSensorNoise();
   void computeActuatorTorques(const VecX& q, const VecX& v);
   void integrate(const VecX& q, const VecX& vdt, VecX& out) const;
   void checkState() const;
