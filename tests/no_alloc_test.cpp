@@ -5,48 +5,11 @@
 #include <new>
 #include <random>
 
+#include "alloc_counter.h"
 #include "test_util.h"
-
-namespace {
-std::atomic<long> g_allocs{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace fulcrum::test {
 namespace {
-
-struct Counter {
-  Counter() {
-    g_allocs = 0;
-    g_counting = true;
-  }
-  long stop() {
-    g_counting = false;
-    return g_allocs.load();
-  }
-};
 
 void checkModel(const Model& m, const std::string& name) {
   Data d(m);
@@ -59,14 +22,14 @@ void checkModel(const Model& m, const std::string& name) {
 
   // The counter must see an allocation: proves the hook works in this binary.
   {
-    Counter c;
+    AllocCounter c;
     VecX* p = new VecX(VecX::Zero(m.nv + 1));
     const long n = c.stop();
     delete p;
     ASSERT_GE(n, 1);
   }
 
-  Counter c;
+  AllocCounter c;
   forwardKinematics(m, d, q);
   forwardKinematics(m, d, q, v);
   forwardKinematics(m, d, q, v, a);

@@ -20,40 +20,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "engine/sim/world.h"
+#include "alloc_counter.h"
 #include "test_util.h"
-
-// --- allocation counting (global operator new replaced in this binary) -------
-// GCC 12 flags free() in the replaced operator delete as mismatched with the
-// (replaced, malloc-based) operator new once both are inlined: a false positive.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> g_allocs{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(al);
-  if (void* p = std::aligned_alloc(a, (n + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace fulcrum::test {
 namespace {
@@ -961,17 +929,6 @@ TEST(SimContact, DISABLED_MeasureLargestStableDt) {
     }
   }
 }
-
-struct AllocCounter {
-  AllocCounter() {
-    g_allocs = 0;
-    g_counting = true;
-  }
-  long stop() {
-    g_counting = false;
-    return g_allocs.load();
-  }
-};
 
 TEST(SimContact, NoHeapAllocationInStep) {
   {  // the hook works in this binary
