@@ -400,6 +400,22 @@ TEST(SimLog, CheckpointRestoreIntoAFreshWorldIsBitIdentical) {
   }
 }
 
+// A checkpoint between two controller updates (901 is not a multiple of
+// control_every = 4) carries the held sensor readings: the resumed records equal
+// the uninterrupted ones field for field.
+TEST(SimLog, ResumeBetweenControllerUpdatesKeepsTheHeldSensors) {
+  const std::string full = scratchFile("full.flog"), second = scratchFile("second.flog");
+  const std::string ck = scratchFile("k901.ckpt");
+  simulateOk({kStand, "--log", full});
+  simulateOk({kStand, "--checkpoint-at", "901", "--checkpoint", ck});
+  simulateOk({kStand, "--resume", ck, "--log", second});
+  const LogReader lf(full), l2(second);
+  ASSERT_EQ(l2.numRecords(), 1099);
+  const std::size_t R = lf.layout().recordBytes();
+  for (long i = 0; i < 1099; ++i)
+    ASSERT_EQ(std::memcmp(l2.record(i), lf.record(901 + i), R), 0) << "step " << 902 + i;
+}
+
 TEST(SimLog, ResumeInAFreshProcessContinuesTheRunBitForBit) {
   const std::string full = scratchFile("full.flog"), first = scratchFile("first.flog"), second = scratchFile("second.flog");
   const std::string ck = scratchFile("k900.ckpt");

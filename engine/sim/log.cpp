@@ -564,6 +564,24 @@ std::string encodeCheckpoint(const Checkpoint& c) {
   for (double x : s.commands.rate) put<double>(o, x);
   vec(s.controller.data(), s.controller.size());
   put<std::uint64_t>(o, s.rng);
+  // Held sensor readings (what the controller saw at the last update).
+  const SensorReadings& r = s.sensors;
+  put<double>(o, r.t);
+  vec(r.q.data(), static_cast<std::size_t>(r.q.size()));
+  vec(r.v.data(), static_cast<std::size_t>(r.v.size()));
+  put<double>(o, r.base_orientation.w());
+  put<double>(o, r.base_orientation.x());
+  put<double>(o, r.base_orientation.y());
+  put<double>(o, r.base_orientation.z());
+  for (int k = 0; k < 3; ++k) put<double>(o, r.base_angular_velocity[k]);
+  put<std::uint64_t>(o, r.ft.size());
+  for (const ForceTorqueReading& f : r.ft) {
+    for (int k = 0; k < 6; ++k) put<double>(o, f.wrench_sensor.m[k]);
+    for (int k = 0; k < 3; ++k) put<double>(o, f.zmp_sole[k]);
+    for (int k = 0; k < 3; ++k) put<double>(o, f.zmp_world[k]);
+    put<double>(o, f.normal_force);
+    put<std::uint64_t>(o, f.valid_zmp ? 1 : 0);
+  }
   put<std::uint64_t>(o, fnv1a(o.data(), o.size()));
   return o;
 }
@@ -620,6 +638,30 @@ Checkpoint decodeCheckpoint(const std::string& bytes, const std::string& source)
   s.controller.resize(n);
   for (double& x : s.controller) x = f64();
   s.rng = u64();
+  SensorReadings& r = s.sensors;
+  r.t = f64();
+  n = count();
+  r.q.resize(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) r.q[static_cast<Eigen::Index>(i)] = f64();
+  n = count();
+  r.v.resize(static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) r.v[static_cast<Eigen::Index>(i)] = f64();
+  {
+    const double w = f64(), x = f64(), y = f64(), z = f64();
+    r.base_orientation = Quat(w, x, y, z);
+  }
+  for (int k = 0; k < 3; ++k) r.base_angular_velocity[k] = f64();
+  n = count();
+  r.ft.resize(n);
+  for (ForceTorqueReading& f : r.ft) {
+    for (int k = 0; k < 6; ++k) f.wrench_sensor.m[k] = f64();
+    for (int k = 0; k < 3; ++k) f.zmp_sole[k] = f64();
+    for (int k = 0; k < 3; ++k) f.zmp_world[k] = f64();
+    f.normal_force = f64();
+    const std::uint64_t valid = u64();
+    if (valid > 1) fail("corrupt checkpoint: bad ZMP flag");
+    f.valid_zmp = valid == 1;
+  }
   const std::size_t body = at;
   const std::uint64_t sum = u64();
   if (at != S) fail("corrupt checkpoint: " + std::to_string(S - at) + " bytes after the end");

@@ -30,7 +30,7 @@ class LogError : public std::runtime_error {
 };
 
 inline constexpr std::uint32_t kLogFormatVersion = 1;
-inline constexpr std::uint32_t kCheckpointFormatVersion = 2;  // 2: + sensor-noise generator state
+inline constexpr std::uint32_t kCheckpointFormatVersion = 3;  // 2: + noise generator, 3: + held sensors
 inline constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL;
 
 // "0x" and 16 lower-case hex digits.

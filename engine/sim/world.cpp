@@ -135,9 +135,9 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
       !std::isfinite(config_.noise.encoder_position + config_.noise.encoder_velocity + config_.noise.gyro +
                      config_.noise.force + config_.noise.torque))
     throw std::invalid_argument("world: sensor noise standard deviations must be finite and >= 0");
-  sensors_.q = VecX::Zero(model_.njoints);
-  sensors_.v = VecX::Zero(model_.njoints);
-  sensors_.ft.assign(contact_.soles().size(), ForceTorqueReading());
+  state_.sensors.q = VecX::Zero(model_.njoints);
+  state_.sensors.v = VecX::Zero(model_.njoints);
+  state_.sensors.ft.assign(contact_.soles().size(), ForceTorqueReading());
   wrenches_.assign(contact_.soles().size(), SoleWrench());
   fext_.assign(model_.nb, Force::Zero());
   fuser_.assign(model_.nb, Force::Zero());
@@ -170,6 +170,17 @@ void World::reset(const VecX& q, const VecX& v) {
   std::fill(state_.commands.value.begin(), state_.commands.value.end(), 0.0);
   std::fill(state_.commands.rate.begin(), state_.commands.rate.end(), 0.0);
   state_.rng = config_.noise.seed;
+  clearSensors();
+}
+
+void World::clearSensors() {
+  SensorReadings& r = state_.sensors;
+  r.t = 0.0;
+  r.q.setZero();
+  r.v.setZero();
+  r.base_orientation = Quat::Identity();
+  r.base_angular_velocity.setZero();
+  for (ForceTorqueReading& f : r.ft) f = ForceTorqueReading();
 }
 
 void World::applyExternalWrench(int body, const Force& f) {
@@ -229,7 +240,7 @@ void World::evaluate(const VecX& q, const VecX& v, double t, bool update_anchors
   for (int b = 0; b < model_.nb; ++b) fext_[b] += fuser_[b];
   if (update_anchors && state_.step % config_.control_every == 0) {
     readSensors();
-    if (controller_) controller_->update(sensors_, state_.commands);
+    if (controller_) controller_->update(state_.sensors, state_.commands);
   }
   computeActuatorTorques(q, v);
   qdd = abaWithKinematics(model_, data_, v, tau_, &fext_);
@@ -237,21 +248,21 @@ void World::evaluate(const VecX& q, const VecX& v, double t, bool update_anchors
 
 void World::readSensors() {
   const Model& m = model_;
-  sensors_.t = state_.t;
+  state_.sensors.t = state_.t;
   for (int j = 0; j < m.njoints; ++j) {
-    sensors_.q[j] = state_.q[m.jointQ(j)];
-    sensors_.v[j] = state_.v[m.jointV(j)];
+    state_.sensors.q[j] = state_.q[m.jointQ(j)];
+    state_.sensors.v[j] = state_.v[m.jointV(j)];
   }
   if (m.floating) {
-    sensors_.base_orientation = Quat(state_.q[3], state_.q[4], state_.q[5], state_.q[6]);
-    sensors_.base_angular_velocity = state_.v.segment<3>(0);
+    state_.sensors.base_orientation = Quat(state_.q[3], state_.q[4], state_.q[5], state_.q[6]);
+    state_.sensors.base_angular_velocity = state_.v.segment<3>(0);
   }
   for (size_t s = 0; s < contact_.soles().size(); ++s) {
     const Sole& sole = contact_.soles()[s];
     const Frame& F = m.frames[sensor_frame_[s]];
     const Transform X_WB = data_.oMi[sole.body];
     const Transform X_WF = X_WB * F.placement;
-    ForceTorqueReading& r = sensors_.ft[s];
+    ForceTorqueReading& r = state_.sensors.ft[s];
     // The sensor measures what the foot exerts on the ground: minus the contact wrench.
     r.wrench_sensor = X_WF.actInv(Force(Vec6(-wrenches_[s].wrench_world.m)));
     // ZMP from the reading, with the sensor-to-sole geometry known on the foot.
@@ -274,12 +285,12 @@ void World::addSensorNoise() {
   const SensorNoise& n = config_.noise;
   std::uint64_t& g = state_.rng;
   for (int j = 0; j < model_.njoints; ++j) {
-    if (n.encoder_position > 0) sensors_.q[j] += n.encoder_position * gaussian(g);
-    if (n.encoder_velocity > 0) sensors_.v[j] += n.encoder_velocity * gaussian(g);
+    if (n.encoder_position > 0) state_.sensors.q[j] += n.encoder_position * gaussian(g);
+    if (n.encoder_velocity > 0) state_.sensors.v[j] += n.encoder_velocity * gaussian(g);
   }
   if (n.gyro > 0)
-    for (int k = 0; k < 3; ++k) sensors_.base_angular_velocity[k] += n.gyro * gaussian(g);
-  for (ForceTorqueReading& r : sensors_.ft) {
+    for (int k = 0; k < 3; ++k) state_.sensors.base_angular_velocity[k] += n.gyro * gaussian(g);
+  for (ForceTorqueReading& r : state_.sensors.ft) {
     if (n.torque > 0)
       for (int k = 0; k < 3; ++k) r.wrench_sensor.m[k] += n.torque * gaussian(g);
     if (n.force > 0)
@@ -289,7 +300,7 @@ void World::addSensorNoise() {
   for (size_t s = 0; s < contact_.soles().size(); ++s) {
     const Sole& sole = contact_.soles()[s];
     const Frame& F = model_.frames[sensor_frame_[s]];
-    ForceTorqueReading& r = sensors_.ft[s];
+    ForceTorqueReading& r = state_.sensors.ft[s];
     const Transform X_FS = F.placement.inverse() * sole.sole_in_body;
     const Force G = X_FS.actInv(Force(Vec6(-r.wrench_sensor.m)));
     r.normal_force = G.lin().z();
@@ -392,7 +403,9 @@ SimState World::save() const {
 
 void World::restore(const SimState& s) {
   if (s.q.size() != model_.nq || s.v.size() != model_.nv ||
-      s.contact.size() != state_.contact.size() || s.commands.value.size() != actuators_.size())
+      s.contact.size() != state_.contact.size() || s.commands.value.size() != actuators_.size() ||
+      s.commands.rate.size() != actuators_.size() || s.sensors.q.size() != model_.njoints ||
+      s.sensors.v.size() != model_.njoints || s.sensors.ft.size() != state_.sensors.ft.size())
     throw std::invalid_argument("restore: checkpoint does not match this world");
   state_ = s;
   if (controller_) controller_->restoreState(s.controller);

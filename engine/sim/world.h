@@ -114,6 +114,7 @@ struct SimState {
   Commands commands;
   std::vector<double> controller;
   std::uint64_t rng = 0;          // sensor-noise generator state (SplitMix64)
+  SensorReadings sensors;         // readings held since the last controller update
 };
 
 class World {
@@ -141,7 +142,7 @@ class World {
   void step();
 
   const SimState& state() const { return state_; }
-  const SensorReadings& sensors() const { return sensors_; }
+  const SensorReadings& sensors() const { return state_.sensors; }
   const std::vector<SoleWrench>& soleWrenches() const { return wrenches_; }
   const VecX& jointTorques() const { return tau_; }   // last applied [nv]
   const Data& data() const { return data_; }          // kinematics of the last evaluation
@@ -151,7 +152,9 @@ class World {
   void restore(const SimState& s);
 
   // 64-bit FNV-1a over the exact bits of the state (t, step, q, v, contact
-  // anchors and states, held commands, controller state).
+  // anchors and states, held commands, controller state, noise generator). The
+  // held sensor readings are not hashed: they follow from that state (logs
+  // compare them separately).
   std::uint64_t stateHash() const;
 
   // External inputs (from another tool): a wrench on a body for the next step,
@@ -162,6 +165,7 @@ class World {
   void evaluate(const VecX& q, const VecX& v, double t, bool update_anchors, VecX& qdd);
   void readSensors();
   void addSensorNoise();
+  void clearSensors();
   void computeActuatorTorques(const VecX& q, const VecX& v);
   void integrate(const VecX& q, const VecX& vdt, VecX& out) const;
   void checkState() const;
@@ -178,7 +182,6 @@ class World {
   Controller* controller_ = nullptr;
 
   SimState state_;
-  SensorReadings sensors_;
   std::vector<SoleWrench> wrenches_;
   std::vector<Force> fext_, fuser_;
   VecX tau_;
