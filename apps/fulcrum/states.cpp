@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/sim/json_describe.h"
+
 #include "fulcrum/common.h"
 
 namespace fulcrum::cli {
@@ -24,17 +26,7 @@ struct Reporter {
 };
 
 std::string describe(const json& x) {
-  if (x.is_null()) return "null (JSON has no NaN or Inf: non-finite numbers are written as null)";
-  if (x.is_boolean()) return std::string("a boolean (") + (x.get<bool>() ? "true" : "false") + ")";
-  if (x.is_string()) {
-    std::string s = x.get<std::string>();
-    if (s.size() > 40) s = s.substr(0, 40) + "...";
-    return "a string (\"" + s + "\")";
-  }
-  if (x.is_array()) return "an array of " + std::to_string(x.size());
-  if (x.is_object()) return "an object";
-  if (x.is_number()) return "a number (" + x.dump() + ")";
-  return x.type_name();
+  return fulcrum::sim::describeJson(x, "null (JSON has no NaN or Inf: non-finite numbers are written as null)");
 }
 
 double number(const Reporter& r, const json& x, const std::string& where, double limit) {

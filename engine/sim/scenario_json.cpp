@@ -1,5 +1,7 @@
 #include "engine/sim/scenario_json.h"
 
+#include "engine/sim/json_describe.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -34,19 +36,7 @@ struct Reporter {
   }
 };
 
-std::string describe(const ojson& x) {
-  if (x.is_null()) return "null";
-  if (x.is_boolean()) return std::string("a boolean (") + (x.get<bool>() ? "true" : "false") + ")";
-  if (x.is_string()) {
-    std::string s = x.get<std::string>();
-    if (s.size() > 40) s = s.substr(0, 40) + "...";
-    return "a string (\"" + s + "\")";
-  }
-  if (x.is_array()) return "an array of " + std::to_string(x.size());
-  if (x.is_object()) return "an object";
-  if (x.is_number()) return "a number (" + x.dump() + ")";
-  return x.type_name();
-}
+std::string describe(const ojson& x) { return describeJson(x); }
 
 std::string join(const std::string& where, const std::string& key) { return where.empty() ? key : where + "." + key; }
 std::string at(const std::string& where, std::size_t i) { return where + "[" + std::to_string(i) + "]"; }

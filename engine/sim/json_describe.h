@@ -1,0 +1,25 @@
+// Describes a JSON value for error messages ("a string (\"abc\")", "an array of 2"),
+// for nlohmann::json and nlohmann::ordered_json alike. Header-only; used by the
+// scenario parser and the CLI's state parser.
+#pragma once
+
+#include <string>
+
+namespace fulcrum::sim {
+
+template <class Json>
+std::string describeJson(const Json& x, const char* null_text = "null") {
+  if (x.is_null()) return null_text;
+  if (x.is_boolean()) return std::string("a boolean (") + (x.template get<bool>() ? "true" : "false") + ")";
+  if (x.is_string()) {
+    std::string s = x.template get<std::string>();
+    if (s.size() > 40) s = s.substr(0, 40) + "...";
+    return "a string (\"" + s + "\")";
+  }
+  if (x.is_array()) return "an array of " + std::to_string(x.size());
+  if (x.is_object()) return "an object";
+  if (x.is_number()) return "a number (" + x.dump() + ")";
+  return x.type_name();
+}
+
+}  // namespace fulcrum::sim
