@@ -3,6 +3,7 @@ add_library(fulcrum_control
   transfer_function.cpp
   torque_analysis.cpp
   torque_controller.cpp
+  momentum_estimator.cpp
 )
 add_library(fulcrum::control ALIAS fulcrum_control)
 target_link_libraries(fulcrum_control PUBLIC fulcrum::engine)

@@ -79,3 +79,6 @@ target_compile_definitions(test_bode_cli PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulc
 
 # Seeded sensor noise (docs/simulation.md).
 fulcrum_add_test(test_sim_noise sim_noise_test.cpp PREFIX "test_sim_noise.")
+
+# Balance inputs from IMU + encoders (docs/control.md).
+fulcrum_add_test(test_momentum_estimator momentum_estimator_test.cpp LIBS fulcrum::control)
