@@ -257,15 +257,18 @@ void World::readSensors() {
     state_.sensors.base_orientation = Quat(state_.q[3], state_.q[4], state_.q[5], state_.q[6]);
     state_.sensors.base_angular_velocity = state_.v.segment<3>(0);
   }
+  // The sensor measures what the foot exerts on the ground: minus the contact wrench.
+  for (size_t s = 0; s < contact_.soles().size(); ++s) {
+    const Transform X_WF = data_.oMi[contact_.soles()[s].body] * m.frames[sensor_frame_[s]].placement;
+    state_.sensors.ft[s].wrench_sensor = X_WF.actInv(Force(Vec6(-wrenches_[s].wrench_world.m)));
+  }
+  if (config_.noise.any()) addSensorNoise();
+  // ZMP from the (possibly noisy) reading, with the sensor-to-sole geometry known on the foot.
   for (size_t s = 0; s < contact_.soles().size(); ++s) {
     const Sole& sole = contact_.soles()[s];
     const Frame& F = m.frames[sensor_frame_[s]];
-    const Transform X_WB = data_.oMi[sole.body];
-    const Transform X_WF = X_WB * F.placement;
+    const Transform X_WF = data_.oMi[sole.body] * F.placement;
     ForceTorqueReading& r = state_.sensors.ft[s];
-    // The sensor measures what the foot exerts on the ground: minus the contact wrench.
-    r.wrench_sensor = X_WF.actInv(Force(Vec6(-wrenches_[s].wrench_world.m)));
-    // ZMP from the reading, with the sensor-to-sole geometry known on the foot.
     const Transform X_FS = F.placement.inverse() * sole.sole_in_body;
     const Force G = X_FS.actInv(Force(Vec6(-r.wrench_sensor.m)));  // ground on foot, sole frame
     r.normal_force = G.lin().z();
@@ -278,7 +281,6 @@ void World::readSensors() {
       r.zmp_world.setZero();
     }
   }
-  if (config_.noise.any()) addSensorNoise();
 }
 
 void World::addSensorNoise() {
@@ -295,23 +297,6 @@ void World::addSensorNoise() {
       for (int k = 0; k < 3; ++k) r.wrench_sensor.m[k] += n.torque * gaussian(g);
     if (n.force > 0)
       for (int k = 3; k < 6; ++k) r.wrench_sensor.m[k] += n.force * gaussian(g);
-  }
-  // The ZMP is what the robot computes from its (noisy) reading.
-  for (size_t s = 0; s < contact_.soles().size(); ++s) {
-    const Sole& sole = contact_.soles()[s];
-    const Frame& F = model_.frames[sensor_frame_[s]];
-    ForceTorqueReading& r = state_.sensors.ft[s];
-    const Transform X_FS = F.placement.inverse() * sole.sole_in_body;
-    const Force G = X_FS.actInv(Force(Vec6(-r.wrench_sensor.m)));
-    r.normal_force = G.lin().z();
-    r.valid_zmp = r.normal_force > config_.zmp_min_force;
-    if (r.valid_zmp) {
-      r.zmp_sole = Vec3(-G.ang().y() / r.normal_force, G.ang().x() / r.normal_force, 0.0);
-      r.zmp_world = (data_.oMi[sole.body] * F.placement * X_FS).actPoint(r.zmp_sole);
-    } else {
-      r.zmp_sole.setZero();
-      r.zmp_world.setZero();
-    }
   }
 }
 
@@ -335,6 +320,22 @@ void World::checkState() const {
   }
 }
 
+Vec3 World::baseRate(const VecX& q, const VecX& v) const {
+  if (!model_.floating) return Vec3::Zero();
+  return Quat(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix() * v.segment<3>(3);
+}
+
+Vec3 World::rk4Stage(double h, const VecX& vprev, const VecX& aprev, double t, VecX& vout, VecX& aout) {
+  const VecX& q = state_.q;
+  vout = state_.v;
+  vout.noalias() += h * aprev;
+  vavg_.noalias() = h * vprev;
+  integrate(q, vavg_, qtmp_);
+  const Vec3 rate = baseRate(qtmp_, vout);
+  evaluate(qtmp_, vout, t, false, aout);
+  return rate;
+}
+
 void World::step() {
   const double dt = config_.dt;
   const VecX& q = state_.q;
@@ -348,30 +349,10 @@ void World::step() {
   } else {
     const double t = state_.t;
     evaluate(q, v, t, true, a1_);
-    Vec3 pd1 = Vec3::Zero(), pd2 = Vec3::Zero(), pd3 = Vec3::Zero(), pd4 = Vec3::Zero();
-    auto baseRate = [&](const VecX& qq, const VecX& vv) {
-      return model_.floating ? Vec3(Quat(qq[3], qq[4], qq[5], qq[6]).normalized().toRotationMatrix() * vv.segment<3>(3))
-                             : Vec3::Zero();
-    };
-    pd1 = baseRate(q, v);
-    v2_ = v;
-    v2_.noalias() += (0.5 * dt) * a1_;
-    vavg_.noalias() = (0.5 * dt) * v;
-    integrate(q, vavg_, qtmp_);
-    pd2 = baseRate(qtmp_, v2_);
-    evaluate(qtmp_, v2_, t + 0.5 * dt, false, a2_);
-    v3_ = v;
-    v3_.noalias() += (0.5 * dt) * a2_;
-    vavg_.noalias() = (0.5 * dt) * v2_;
-    integrate(q, vavg_, qtmp_);
-    pd3 = baseRate(qtmp_, v3_);
-    evaluate(qtmp_, v3_, t + 0.5 * dt, false, a3_);
-    v4_ = v;
-    v4_.noalias() += dt * a3_;
-    vavg_.noalias() = dt * v3_;
-    integrate(q, vavg_, qtmp_);
-    pd4 = baseRate(qtmp_, v4_);
-    evaluate(qtmp_, v4_, t + dt, false, a4_);
+    const Vec3 pd1 = baseRate(q, v);
+    const Vec3 pd2 = rk4Stage(0.5 * dt, v, a1_, t + 0.5 * dt, v2_, a2_);
+    const Vec3 pd3 = rk4Stage(0.5 * dt, v2_, a2_, t + 0.5 * dt, v3_, a3_);
+    const Vec3 pd4 = rk4Stage(dt, v3_, a3_, t + dt, v4_, a4_);
     // Velocities: v + dt/6 (a1 + 2 a2 + 2 a3 + a4).
     v1_ = v;
     v1_.noalias() += (dt / 6.0) * a1_;
