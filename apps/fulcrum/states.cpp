@@ -49,15 +49,8 @@ Eigen::Matrix<double, N, 1> fixedVector(const Reporter& r, const json& x, const 
 
 // An object may only hold the listed keys.
 void onlyKeys(const Reporter& r, const json& obj, const std::string& where, std::initializer_list<const char*> keys) {
-  for (const auto& item : obj.items()) {
-    bool known = false;
-    for (const char* k : keys) known = known || item.key() == k;
-    if (!known) {
-      std::string list;
-      for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + "'" + k + "'";
-      r.fail(where, "unknown key '" + item.key() + "' (expected " + list + ")");
-    }
-  }
+  if (const std::string* k = fulcrum::sim::firstUnknownKey(obj, keys))
+    r.fail(where, "unknown key '" + *k + "' (expected " + fulcrum::sim::quotedKeyList(keys) + ")");
 }
 
 const json& required(const Reporter& r, const json& obj, const std::string& where, const char* key,

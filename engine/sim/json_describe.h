@@ -1,8 +1,9 @@
-// Describes a JSON value for error messages ("a string (\"abc\")", "an array of 2"),
+// Small JSON helpers for error messages. describeJson describes a value ("a string (\"abc\")", "an array of 2"),
 // for nlohmann::json and nlohmann::ordered_json alike. Header-only; used by the
 // scenario parser and the CLI's state parser.
 #pragma once
 
+#include <initializer_list>
 #include <string>
 
 namespace fulcrum::sim {
@@ -20,6 +21,24 @@ std::string describeJson(const Json& x, const char* null_text = "null") {
   if (x.is_object()) return "an object";
   if (x.is_number()) return "a number (" + x.dump() + ")";
   return x.type_name();
+}
+
+// The first key of a JSON object that is not in `keys` (nullptr if none).
+template <class Json>
+const std::string* firstUnknownKey(const Json& obj, std::initializer_list<const char*> keys) {
+  for (const auto& item : obj.items()) {
+    bool known = false;
+    for (const char* k : keys) known = known || item.key() == k;
+    if (!known) return &item.key();
+  }
+  return nullptr;
+}
+
+// "'a', 'b', 'c'" for error messages.
+inline std::string quotedKeyList(std::initializer_list<const char*> keys) {
+  std::string list;
+  for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + "'" + k + "'";
+  return list;
 }
 
 }  // namespace fulcrum::sim

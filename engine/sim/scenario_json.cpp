@@ -43,15 +43,8 @@ std::string at(const std::string& where, std::size_t i) { return where + "[" + s
 
 void onlyKeys(const Reporter& r, const ojson& obj, const std::string& where, std::initializer_list<const char*> keys) {
   if (!obj.is_object()) r.fail(where, "expected an object, got " + describe(obj));
-  for (const auto& item : obj.items()) {
-    bool known = false;
-    for (const char* k : keys) known = known || item.key() == k;
-    if (!known) {
-      std::string list;
-      for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + "'" + k + "'";
-      r.fail(join(where, item.key()), "unknown key '" + item.key() + "' (expected one of " + list + ")");
-    }
-  }
+  if (const std::string* k = firstUnknownKey(obj, keys))
+    r.fail(join(where, *k), "unknown key '" + *k + "' (expected one of " + quotedKeyList(keys) + ")");
 }
 
 const ojson* find(const ojson& obj, const char* key) {
