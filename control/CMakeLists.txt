@@ -3,6 +3,7 @@ add_library(fulcrum_control
   transfer_function.cpp
   torque_analysis.cpp
   torque_controller.cpp
+  torque_rig.cpp
   momentum_estimator.cpp
   balance.cpp
 )

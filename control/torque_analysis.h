@@ -33,6 +33,24 @@ struct TorqueResponse {
 
 TorqueResponse torqueResponse(TorqueController kind, const TorqueLoopGains& gains, double ke, double hz);
 
+// The loop as the simulator realises it, beyond the paper's ideal model:
+// - the servo is backdrivable: a load torque tau slows it, J q'' = K (w_d - q') - tau
+//   with K = J / T, i.e. q = P (w_d - tau / K) (servo_gain = K; infinite = ideal);
+// - the sole is a spring and a damper: tau = (k_e + d_e s)(q - q_e);
+// - the controller runs at sample time h (0: continuous) with Tustin's map and a
+//   zero-order hold: it is evaluated at the warped frequency (2/h) tan(w h/2),
+//   its output is delayed by h/2 (the hold) plus `delay` (sensor to command).
+// A finite K adds 1/K to C_A in both forms: even the 1DOF loop then has some
+// "2DOF" backdrivability.
+struct TorquePlant {
+  double ke = 200.0;            // k_e [N m/rad]
+  double de = 0.0;              // d_e [N m s/rad]
+  double servo_gain = 0.0;      // K [N m s/rad]; 0: infinitely stiff (the paper's P)
+  double sample_time = 0.0;     // h [s]; 0: continuous controller
+  double delay = 0.0;           // extra delay [s]
+};
+TorqueResponse torqueResponse(TorqueController kind, const TorqueLoopGains& gains, const TorquePlant& plant, double hz);
+
 // Log-spaced frequencies from f0 to f1 (n points, inclusive).
 std::vector<double> logSpace(double f0, double f1, int n);
 

@@ -66,6 +66,7 @@ fulcrum_add_test(test_sim_actuator sim_actuator_test.cpp)
 
 # Control: transfer functions and the torque-loop analysis.
 fulcrum_add_test(test_control_tf control_tf_test.cpp LIBS fulcrum::control)
+fulcrum_add_test(test_torque_rig torque_rig_test.cpp LIBS fulcrum::control)
 
 # Simulation logs, replay, checkpoints and JSON scenarios (docs/logs.md); runs the CLI.
 fulcrum_add_test(test_sim_log sim_log_test.cpp LIBS fulcrum::sim_io nlohmann_json::nlohmann_json PREFIX "test_sim_log.")

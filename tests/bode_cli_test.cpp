@@ -98,5 +98,38 @@ TEST(Bode, BadOptionsGiveOneLineUsageErrors) {
   }
 }
 
+// --measure appends the responses measured in simulation (control/torque_rig.h);
+// they agree with the analytic columns within the rig's stated tolerance.
+TEST(Bode, MeasureAppendsSimulatedResponses) {
+  const CliRun r = runCli({"bode", "--controller", "2dof", "--ke", "200", "--freqs", "1,10,30", "--measure"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::string header;
+  const auto rows = parseCsv(r.out, header);
+  EXPECT_EQ(header,
+            "frequency_hz,g1_mag,g1_phase_deg,g2_over_ke_mag,g2_phase_deg,measured_g1_mag,measured_g1_phase_deg,"
+            "measured_g2_over_ke_mag,measured_g2_phase_deg");
+  ASSERT_EQ(rows.size(), 3u);
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), 9u);
+    EXPECT_NEAR(row[5] / row[1], 1.0, 0.03) << row[0] << " Hz";
+    EXPECT_NEAR(row[6], row[2], 3.0) << row[0] << " Hz";
+    EXPECT_NEAR(row[7] / row[3], 1.0, 0.03) << row[0] << " Hz";
+    EXPECT_NEAR(row[8], row[4], 3.0) << row[0] << " Hz";
+  }
+  const std::string svg = scratchFile("bode_measured.svg");
+  const CliRun p = runCli({"bode", "--controller", "1dof", "--ke", "200", "--freqs", "1", "--measure", "--plot", svg});
+  ASSERT_EQ(p.status, 0) << p.err;
+  std::ifstream in(svg);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string t = text.str();
+  size_t circles = 0;
+  for (size_t at = t.find("<circle"); at != std::string::npos; at = t.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles, 20u);  // 2DOF markers: G1 and G2/ke at 10 frequencies
+  const CliRun bad = runCli({"bode", "--controller", "1dof", "--ke", "200", "--freqs", "400", "--measure"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("400 Hz"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace fulcrum::test

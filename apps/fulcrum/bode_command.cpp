@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "control/torque_analysis.h"
+#include "control/torque_rig.h"
 #include "fulcrum/common.h"
 
 namespace fulcrum::cli {
@@ -55,8 +56,13 @@ void writeAtomically(const std::string& path, const std::string& text) {
   }
 }
 
-// Log-log plot of |G1| and |G2/k_e| for both controllers (2DOF solid, 1DOF dotted).
-std::string svgPlot(const TorqueLoopGains& g, double ke) {
+struct MeasuredCurves {
+  std::vector<control::MeasuredTorqueResponse> one, two;  // empty: not measured
+};
+
+// Log-log plot of |G1| and |G2/k_e| for both controllers (2DOF solid, 1DOF dashed),
+// with the measured points as markers (2DOF circles, 1DOF squares) when given.
+std::string svgPlot(const TorqueLoopGains& g, double ke, const MeasuredCurves& meas) {
   const std::vector<double> f = control::logSpace(0.1, 100.0, 241);
   const double W = 720, H = 480, x0 = 70, y0 = 20, pw = 620, ph = 400;
   const double fmin = -1, fmax = 2, mmin = -3, mmax = 1;  // log10 ranges
@@ -111,7 +117,20 @@ std::string svgPlot(const TorqueLoopGains& g, double ke) {
     s << "<line x1=\"" << x0 + 10 << "\" y1=\"" << ly << "\" x2=\"" << x0 + 40 << "\" y2=\"" << ly << "\" stroke=\""
       << c.color << "\" stroke-width=\"2\"" << (*c.dash ? std::string(" stroke-dasharray=\"") + c.dash + "\"" : "")
       << "/>\n<text x=\"" << x0 + 46 << "\" y=\"" << ly + 4 << "\">" << c.label << "</text>\n";
+    const auto& pts = c.kind == TorqueController::TwoDof ? meas.two : meas.one;
+    for (const auto& m : pts) {
+      const double v = c.g2 ? std::abs(m.g2) / ke : std::abs(m.g1);
+      if (c.kind == TorqueController::TwoDof)
+        s << "<circle cx=\"" << X(m.hz) << "\" cy=\"" << Y(v) << "\" r=\"4\" fill=\"none\" stroke=\"" << c.color
+          << "\" stroke-width=\"1.5\"/>\n";
+      else
+        s << "<rect x=\"" << X(m.hz) - 3.5 << "\" y=\"" << Y(v) - 3.5 << "\" width=\"7\" height=\"7\" fill=\"none\" stroke=\""
+          << c.color << "\" stroke-width=\"1.5\"/>\n";
+    }
   }
+  if (!meas.one.empty() || !meas.two.empty())
+    s << "<text x=\"" << x0 + 10 << "\" y=\"" << y0 + 20 + 18 * row + 4
+      << "\">markers: measured in simulation (2DOF o, 1DOF []) </text>\n";
   s << "<text x=\"" << x0 + pw - 260 << "\" y=\"" << y0 + 16 << "\">P = " << g.P.str() << ", k_e = " << ke
     << " N m/rad</text>\n</svg>\n";
   return s.str();
@@ -131,6 +150,10 @@ BodeCommand::BodeCommand(CLI::App& app) {
   cmd_->add_option("--CB", cb_, "2DOF controller C_B (default pi:0.25,8.33 = (0.25 s + 8.33)/s)");
   cmd_->add_option("-o,--output", output_, "Write the CSV here instead of standard output");
   cmd_->add_option("--plot", plot_, "Also write an SVG log-log plot of both controllers (like Fig. 7)");
+  cmd_->add_flag("--measure", measure_,
+                 "Also measure the responses in simulation (servo + compliant sole, 1 kHz controller) and append "
+                 "measured_* columns; the plot gets the measured points");
+  cmd_->add_option("--armature", armature_, "--measure: the servo's reflected rotor inertia [kg m^2] (default 1)");
 }
 
 int BodeCommand::run() const {
@@ -144,7 +167,38 @@ int BodeCommand::run() const {
   g.CB = parseTf(cb_, "--CB");
   const std::vector<double> f = freqs_.empty() ? control::logSpace(0.1, 100.0, 61) : parseFreqs(freqs_);
   const TorqueController kind = controller_ == "1dof" ? TorqueController::OneDof : TorqueController::TwoDof;
-  const std::string csv = control::bodeCsv(kind, g, ke_, f);
+  std::string csv = control::bodeCsv(kind, g, ke_, f);
+  MeasuredCurves meas;
+  control::TorqueRigSpec rig;
+  rig.ke = ke_;
+  rig.time_constant = servo_T_;
+  rig.armature = armature_;
+  if (measure_) {
+    if (!(servo_T_ > 0.0)) throw UsageError("--measure needs a positive --servo-time-constant");
+    if (!(armature_ >= 0.0) || !std::isfinite(armature_)) throw UsageError("--armature must be >= 0, got " + fmt(armature_));
+    const double fmax = 0.25 / (rig.dt * rig.control_every);
+    for (double x : f)
+      if (x > fmax) throw UsageError("--measure: " + fmt(x) + " Hz is above a quarter of the 1 kHz controller rate");
+    // The analytic columns stay first; the measured ones are appended.
+    std::istringstream in(csv);
+    std::string line, out;
+    std::getline(in, line);
+    out = line + ",measured_g1_mag,measured_g1_phase_deg,measured_g2_over_ke_mag,measured_g2_phase_deg\n";
+    char buf[160];
+    for (double x : f) {
+      std::getline(in, line);
+      control::MeasuredTorqueResponse m;
+      try {
+        m = control::measureTorqueResponse(kind, g, rig, x);
+      } catch (const std::exception& e) {
+        throw InputError(std::string("--measure at ") + fmt(x) + " Hz: " + e.what());
+      }
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g\n", std::abs(m.g1), std::arg(m.g1) * 180.0 / M_PI,
+                    std::abs(m.g2) / ke_, std::arg(m.g2) * 180.0 / M_PI);
+      out += line + buf;
+    }
+    csv = out;
+  }
   if (output_.empty()) {
     std::cout << csv;
     std::cout.flush();
@@ -152,7 +206,15 @@ int BodeCommand::run() const {
   } else {
     writeAtomically(output_, csv);
   }
-  if (!plot_.empty()) writeAtomically(plot_, svgPlot(g, ke_));
+  if (!plot_.empty()) {
+    if (measure_) {
+      for (double x : control::logSpace(0.1, 100.0, 10)) {
+        meas.one.push_back(control::measureTorqueResponse(TorqueController::OneDof, g, rig, x));
+        meas.two.push_back(control::measureTorqueResponse(TorqueController::TwoDof, g, rig, x));
+      }
+    }
+    writeAtomically(plot_, svgPlot(g, ke_, meas));
+  }
   return kExitOk;
 }
 

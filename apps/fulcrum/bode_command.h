@@ -1,5 +1,6 @@
 // `fulcrum bode`: frequency responses of the paper's contact-torque loops
-// (Figs. 5 and 7) as CSV, optionally plotted to an SVG image.
+// (Figs. 5 and 7) as CSV, optionally plotted to an SVG image; with --measure,
+// also measured in simulation (control/torque_rig.h) next to the analytic values.
 #pragma once
 
 #include <string>
@@ -22,6 +23,8 @@ class BodeCommand {
   double servo_T_ = 0.004;
   std::string c_ = "0.3", ca_ = "0.083", cb_ = "pi:0.25,8.33";
   std::string output_, plot_;
+  bool measure_ = false;
+  double armature_ = 1.0;
 };
 
 }  // namespace fulcrum::cli

@@ -36,7 +36,10 @@ std::string fmt(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[40];
-  for (int prec = 1; prec <= 17; ++prec) {  // the shortest %g text that reads back exactly
+  // The shortest %g text that reads back exactly, without an exponent for
+  // numbers below 1e6 ("400", not "4e+02").
+  const int digits = std::fabs(x) >= 1.0 && std::fabs(x) < 1e6 ? static_cast<int>(std::floor(std::log10(std::fabs(x)))) + 1 : 1;
+  for (int prec = digits; prec <= 17; ++prec) {
     std::snprintf(buf, sizeof buf, "%.*g", prec, x);
     if (std::strtod(buf, nullptr) == x) break;
   }

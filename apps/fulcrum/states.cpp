@@ -49,7 +49,7 @@ Eigen::Matrix<double, N, 1> fixedVector(const Reporter& r, const json& x, const 
 
 // An object may only hold the listed keys.
 void onlyKeys(const Reporter& r, const json& obj, const std::string& where, std::initializer_list<const char*> keys) {
-  if (const std::string* k = fulcrum::sim::firstUnknownKey(obj, keys))
+  if (const auto k = fulcrum::sim::firstUnknownKey(obj, keys))
     r.fail(where, "unknown key '" + *k + "' (expected " + fulcrum::sim::quotedKeyList(keys) + ")");
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <initializer_list>
+#include <optional>
 #include <string>
 
 namespace fulcrum::sim {
@@ -23,15 +24,15 @@ std::string describeJson(const Json& x, const char* null_text = "null") {
   return x.type_name();
 }
 
-// The first key of a JSON object that is not in `keys` (nullptr if none).
+// The first key of a JSON object that is not in `keys` (none: nullopt).
 template <class Json>
-const std::string* firstUnknownKey(const Json& obj, std::initializer_list<const char*> keys) {
+std::optional<std::string> firstUnknownKey(const Json& obj, std::initializer_list<const char*> keys) {
   for (const auto& item : obj.items()) {
     bool known = false;
     for (const char* k : keys) known = known || item.key() == k;
-    if (!known) return &item.key();
+    if (!known) return item.key();
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 // "'a', 'b', 'c'" for error messages.

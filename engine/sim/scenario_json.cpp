@@ -43,7 +43,7 @@ std::string at(const std::string& where, std::size_t i) { return where + "[" + s
 
 void onlyKeys(const Reporter& r, const ojson& obj, const std::string& where, std::initializer_list<const char*> keys) {
   if (!obj.is_object()) r.fail(where, "expected an object, got " + describe(obj));
-  if (const std::string* k = firstUnknownKey(obj, keys))
+  if (const auto k = firstUnknownKey(obj, keys))
     r.fail(join(where, *k), "unknown key '" + *k + "' (expected one of " + quotedKeyList(keys) + ")");
 }
 
@@ -276,7 +276,7 @@ Scenario parseScenario(const ojson& doc, const std::string& source, const std::s
     for (std::size_t i = 0; i < acts->size(); ++i) {
       const std::string w = at("actuators", i);
       const ojson& o = (*acts)[i];
-      onlyKeys(r, o, w, {"joint", "mode", "time_constant", "inertia", "position_gain", "effort_limit", "command", "rate"});
+      onlyKeys(r, o, w, {"joint", "mode", "time_constant", "inertia", "armature", "position_gain", "effort_limit", "command", "rate"});
       ActuatorSpec a;
       a.joint = string(r, required(r, o, w, "joint"), join(w, "joint"));
       for (const ActuatorSpec& other : s.actuators)
@@ -284,6 +284,7 @@ Scenario parseScenario(const ojson& doc, const std::string& source, const std::s
       a.mode = actuatorMode(r, required(r, o, w, "mode"), join(w, "mode"));
       if (const ojson* x = find(o, "time_constant")) a.time_constant = positive(r, *x, join(w, "time_constant"));
       if (const ojson* x = find(o, "inertia")) a.inertia = nonNegative(r, *x, join(w, "inertia"));
+      if (const ojson* x = find(o, "armature")) a.armature = nonNegative(r, *x, join(w, "armature"));
       if (const ojson* x = find(o, "position_gain")) a.position_gain = nonNegative(r, *x, join(w, "position_gain"));
       if (const ojson* x = find(o, "effort_limit")) a.effort_limit = nonNegative(r, *x, join(w, "effort_limit"));
       s.actuators.push_back(a);

@@ -87,7 +87,14 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
   if (!(config_.max_velocity > 0.0) || !(config_.max_position > 0.0))
     throw std::invalid_argument("world: divergence limits must be positive");
 
-  // Actuators: resolve joints, gains and limits.
+  // Actuators: resolve joints, reflected rotor inertias, gains and limits.
+  for (const ActuatorSpec& s : actuators_) {
+    const int j = model_.jointIndex(s.joint);
+    if (j < 0) continue;  // reported below
+    if (!(s.armature >= 0.0) || !std::isfinite(s.armature))
+      throw ModelError("actuator on joint '" + s.joint + "': armature must be >= 0, got " + num(s.armature));
+    model_.armature[model_.jointV(j)] += s.armature;
+  }
   Data d0(model_);
   crba(model_, d0, model_.neutral());
   for (size_t a = 0; a < actuators_.size(); ++a) {

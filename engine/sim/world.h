@@ -37,11 +37,16 @@ const char* actuatorModeName(ActuatorMode m);
 // armature (so the joint stays backdrivable: a load torque moves it). Position
 // mode feeds w_d = qdot_d + k_pos (q_d - q) to the same velocity loop, i.e. a PD
 // with Kd = J / T and Kp = k_pos Kd. Torque mode applies the command, limited.
+// A geared servo's rotor, seen through the gear, adds `armature` to the joint's
+// inertia; it also keeps the explicit velocity loop stable on light links
+// (dt K / (armature + link inertia) well below 2).
 struct ActuatorSpec {
   std::string joint;
   ActuatorMode mode = ActuatorMode::Velocity;
   double time_constant = 0.004;   // T [s] of P (the paper's 0.004 s)
   double inertia = 0.0;           // J [kg m^2]; 0: armature + M_jj at the neutral pose
+  double armature = 0.0;          // reflected rotor inertia [kg m^2] (rotor inertia x gear ratio^2),
+                                  // added to the joint's armature in the world's model
   double position_gain = 50.0;    // k_pos [1/s] for position mode
   double effort_limit = 0.0;      // [N m]; 0: the model's effort limit (inf if none)
 };
