@@ -6,6 +6,7 @@ add_library(fulcrum_control
   torque_rig.cpp
   momentum_estimator.cpp
   balance.cpp
+  balance_controller.cpp
 )
 add_library(fulcrum::control ALIAS fulcrum_control)
 target_link_libraries(fulcrum_control PUBLIC fulcrum::engine)

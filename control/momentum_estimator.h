@@ -27,6 +27,8 @@ class MomentumEstimator {
   // model must have a floating base; support_frame names the support sole's frame
   // (its origin is the support point). Throws ModelError naming the frame.
   MomentumEstimator(const Model& model, const std::string& support_frame);
+  // The support point at `placement` in that frame (e.g. a sole centre).
+  MomentumEstimator(const Model& model, const std::string& support_frame, const Transform& placement);
 
   // From the sensor readings (encoders, IMU). No heap allocation.
   const BalanceState& estimate(const sim::SensorReadings& s);
@@ -34,9 +36,16 @@ class MomentumEstimator {
   // The same quantities from a full state (q, v): the ground truth to compare with.
   BalanceState truth(const VecX& q, const VecX& v);
 
+  // The estimator's kinematics after estimate() (base at the origin with the IMU
+  // orientation, the support point at rest): frames, CoM and momentum to build on.
+  const Data& data() const { return data_; }
+  // Pose of a frame point in the estimator's coordinates after estimate().
+  Transform framePose(int frame, const Transform& placement = Transform::Identity()) const;
+
  private:
   const Model& model_;
   int frame_;
+  Transform placement_;
   Data data_;
   VecX q_, v_;
   BalanceState out_;

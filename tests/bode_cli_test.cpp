@@ -112,9 +112,9 @@ TEST(Bode, MeasureAppendsSimulatedResponses) {
   for (const auto& row : rows) {
     ASSERT_EQ(row.size(), 9u);
     EXPECT_NEAR(row[5] / row[1], 1.0, 0.03) << row[0] << " Hz";
-    EXPECT_NEAR(row[6], row[2], 3.0) << row[0] << " Hz";
+    EXPECT_NEAR(row[6], row[2], 5.0) << row[0] << " Hz";
     EXPECT_NEAR(row[7] / row[3], 1.0, 0.03) << row[0] << " Hz";
-    EXPECT_NEAR(row[8], row[4], 3.0) << row[0] << " Hz";
+    EXPECT_NEAR(row[8], row[4], 5.0) << row[0] << " Hz";
   }
   const std::string svg = scratchFile("bode_measured.svg");
   const CliRun p = runCli({"bode", "--controller", "1dof", "--ke", "200", "--freqs", "1", "--measure", "--plot", svg});

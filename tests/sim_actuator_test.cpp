@@ -154,39 +154,48 @@ TEST(SimActuator, ServoIdentificationMatchesP) {
 // At the paper's rates (0.25 ms physics step, 1 kHz controller, semi-implicit
 // Euler) the command is held for 1 ms, i.e. delayed by 0.5 ms (9 deg at 50 Hz),
 // and the integrator adds its own error. Both are exact in discrete time: with
-// a = dt/T, semi-implicit Euler gives v_{n+1} = v_n + a (u_n - v_n),
-// q_{n+1} = q_n + dt v_{n+1}, so q/u = dt a z / ((z - 1)(z - 1 + a)) at
-// z = e^{j w dt}; the fundamental of the command held over 4 steps is
+// a = dt/T, semi-implicit Euler with the servo's damping explicit gives
+// v_{n+1} = v_n + a (u_n - v_n), and with it implicit (the default)
+// v_{n+1} = v_n + a (u_n - v_{n+1}); then q_{n+1} = q_n + dt v_{n+1}, so
+//   explicit: q/u = dt a z / ((z - 1)(z - 1 + a)),
+//   implicit: q/u = dt a z / ((z - 1)(z (1 + a) - 1)),
+// at z = e^{j w dt}; the fundamental of the command held over 4 steps is
 // (1/4) sum_{m<4} e^{-j w m dt} times the sampled sine.
 TEST(SimActuator, ServoIdentificationAtPaperRates) {
-  WorldConfig cfg;  // dt = 0.25 ms, control_every = 4, semi-implicit Euler
-  ASSERT_EQ(cfg.integrator, sim::Integrator::SemiImplicitEuler);
-  const double dt = cfg.dt;
-  const int hold = cfg.control_every;
-  std::vector<Identified> id;
-  for (double f : logFrequencies(0.1, 50.0, 12)) id.push_back(identify(f, cfg, 0.0, 25 * kT));
-  auto discrete = [&](double w) {
-    const cd z = std::exp(cd(0, w * dt));
-    const double a = dt / kT;
-    cd zoh = 0.0;
-    for (int m = 0; m < hold; ++m) zoh += std::exp(cd(0, -w * m * dt));
-    return dt * a * z / ((z - 1.0) * (z - 1.0 + a)) * zoh / static_cast<double>(hold);
-  };
-  const Errors ed = compare(id, discrete, "servo, dt 0.25 ms, 1 kHz commands, Euler vs its exact discrete-time response");
-  EXPECT_LT(ed.gain, 1e-3);
-  EXPECT_LT(ed.phase_deg, 0.05);
-  // Against the continuous P: the gain within 2 % over the whole band; the phase
-  // within 2 deg up to ~16 Hz (the hold's 0.5 ms and Euler's lead then add up
-  // to -5.9 deg at 50 Hz).
-  const Errors e = compare(id, [](double w) { return P(w); }, "the same run vs P(s)");
-  EXPECT_LT(e.gain, 0.02);
-  std::vector<Identified> low;
-  for (const Identified& r : id)
-    if (r.f <= 17.0) low.push_back(r);
-  const Errors el = compare(low, [](double w) { return P(w); }, "f <= 17 Hz vs P(s)");
-  EXPECT_LT(el.gain, 0.02);
-  EXPECT_LT(el.phase_deg, 2.0);
-  EXPECT_GT(e.phase_deg, 4.0);  // and the 1 kHz hold is visible at 50 Hz
+  for (bool implicit : {false, true}) {
+    WorldConfig cfg;  // dt = 0.25 ms, control_every = 4, semi-implicit Euler
+    ASSERT_EQ(cfg.integrator, sim::Integrator::SemiImplicitEuler);
+    ASSERT_TRUE(cfg.implicit_servo_damping);
+    cfg.implicit_servo_damping = implicit;
+    SCOPED_TRACE(implicit ? "implicit servo damping" : "explicit servo damping");
+    const double dt = cfg.dt;
+    const int hold = cfg.control_every;
+    std::vector<Identified> id;
+    for (double f : logFrequencies(0.1, 50.0, 12)) id.push_back(identify(f, cfg, 0.0, 25 * kT));
+    auto discrete = [&](double w) {
+      const cd z = std::exp(cd(0, w * dt));
+      const double a = dt / kT;
+      cd zoh = 0.0;
+      for (int m = 0; m < hold; ++m) zoh += std::exp(cd(0, -w * m * dt));
+      const cd loop = implicit ? z * (1.0 + a) - 1.0 : z - 1.0 + a;
+      return dt * a * z / ((z - 1.0) * loop) * zoh / static_cast<double>(hold);
+    };
+    const Errors ed = compare(id, discrete, "servo, dt 0.25 ms, 1 kHz commands, Euler vs its exact discrete-time response");
+    EXPECT_LT(ed.gain, 1e-3);
+    EXPECT_LT(ed.phase_deg, 0.05);
+    // Against the continuous P: the gain within 2.5 % over the whole band; the
+    // phase within 2 deg (explicit: Euler's lead partly offsets the hold's lag)
+    // or 3 deg (implicit: both lag) up to ~16 Hz.
+    const Errors e = compare(id, [](double w) { return P(w); }, "the same run vs P(s)");
+    EXPECT_LT(e.gain, 0.025);
+    std::vector<Identified> low;
+    for (const Identified& r : id)
+      if (r.f <= 17.0) low.push_back(r);
+    const Errors el = compare(low, [](double w) { return P(w); }, "f <= 17 Hz vs P(s)");
+    EXPECT_LT(el.gain, 0.02);
+    EXPECT_LT(el.phase_deg, implicit ? 3.0 : 2.0);
+    EXPECT_GT(e.phase_deg, 4.0);  // and the 1 kHz hold is visible at 50 Hz
+  }
 }
 
 // When the servo's J differs from the joint's inertia M, the loop is
@@ -397,6 +406,7 @@ TEST(SimActuator, VelocityLoopExplicitStabilityLimit) {
       cfg.dt = factor * limit;
       cfg.control_every = 1;
       cfg.integrator = integ;
+      cfg.implicit_servo_damping = false;  // the explicit loop's limit
       ActuatorSpec a;
       a.joint = "joint";
       World w(model, std::make_shared<sim::StaticGround>(), {}, {a}, cfg);
@@ -419,7 +429,23 @@ TEST(SimActuator, VelocityLoopExplicitStabilityLimit) {
       }
     }
   }
-  // With the paper's dt = 0.25 ms this rig needs (M^-1)_jj < 2 T / (J dt):
+  // With the servo's damping implicit (the default for Euler), the same rig is
+  // stable far beyond the limit, at the paper's dt = 0.25 ms (21.6 x the limit),
+  // and the joint rate still converges to w_d.
+  for (double dt : {1.1 * 2.0 / lambda, 10.0 * 2.0 / lambda, 2.5e-4}) {
+    WorldConfig cfg;
+    cfg.dt = dt;
+    cfg.control_every = 1;
+    ActuatorSpec a;
+    a.joint = "joint";
+    World w(model, std::make_shared<sim::StaticGround>(), {}, {a}, cfg);
+    FunctionController ctrl([](double) { return 1.0; });
+    w.setController(&ctrl);
+    w.reset(model.neutral(), VecX::Zero(model.nv));
+    for (int i = 0; i < 3000; ++i) w.step();
+    EXPECT_NEAR(w.state().v[6], 1.0, 1e-6) << "implicit, dt = " << dt;
+  }
+  // Explicitly, with the paper's dt = 0.25 ms this rig needs (M^-1)_jj < 2 T / (J dt):
   // an armature (reflected rotor inertia) of ~ J dt / (2 T) on the joint.
   std::printf("velocity loop: lambda = %.4g 1/s (1/T = %.4g), Euler limit %.3g us, RK4 limit %.3g us\n", lambda,
               1 / kT, 2e6 / lambda, 2.785293563e6 / lambda);

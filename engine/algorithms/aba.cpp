@@ -47,7 +47,7 @@ const VecX& abaPasses23(const Model& m, Data& d, const VecX& v, const VecX& tau)
     const Vec6& s = d.S[i].m;
     Vec6& U = d.U[i];
     U.noalias() = d.IA[i] * s;
-    const double D = s.dot(U) + m.armature[k];
+    const double D = s.dot(U) + m.armature[k] + d.implicit_diagonal[k];
     const double u = tau[k] - m.damping[k] * v[k] - s.dot(d.f[i].m);
     d.D[i] = D;
     d.u[i] = u;

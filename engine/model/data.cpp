@@ -23,6 +23,7 @@ Data::Data(const Model& m)
       u(m.nb, 0.0),
       tau(VecX::Zero(m.nv)),
       ddq(VecX::Zero(m.nv)),
+      implicit_diagonal(VecX::Zero(m.nv)),
       M(MatX::Zero(m.nv, m.nv)),
       L(MatX::Zero(m.nv, m.nv)),
       tmp(VecX::Zero(m.nv)),

@@ -49,6 +49,10 @@ struct Data {
   // --- outputs ----------------------------------------------------------------
   VecX tau;                     // [nv] rnea / bias / gravity output
   VecX ddq;                     // [nv] aba output
+  // [nv] extra joint-space inertia diagonal that aba adds to the armature, for
+  // implicit integration of joint damping (the World's servos: dt K). Zero
+  // unless a caller sets it; aba then solves (M + diag(this)) qdd = tau - bias.
+  VecX implicit_diagonal;
   MatX M;                       // [nv x nv] crba output (both triangles filled)
   MatX L;                       // [nv x nv] LTDL factor: unit lower triangle, D on diagonal
   VecX tmp;                     // [nv] solver scratch

@@ -185,7 +185,7 @@ Scenario parseScenario(const ojson& doc, const std::string& source, const std::s
   const Reporter r{source};
   if (!doc.is_object()) r.fail("", "expected a JSON object, got " + describe(doc));
   onlyKeys(r, doc, "",
-           {"description", "model", "floating", "dt", "control_every", "integrator", "duration", "max_velocity",
+           {"description", "model", "floating", "dt", "control_every", "integrator", "implicit_servo_damping", "duration", "max_velocity",
             "max_position", "zmp_min_force", "sensor_noise", "ground", "soles", "actuators", "commands", "initial",
             "external_wrenches"});
   Scenario s;
@@ -212,6 +212,10 @@ Scenario parseScenario(const ojson& doc, const std::string& source, const std::s
     if (i == "semi_implicit_euler") c.integrator = Integrator::SemiImplicitEuler;
     else if (i == "rk4") c.integrator = Integrator::RK4;
     else r.fail("integrator", "unknown integrator '" + i + "' (expected 'semi_implicit_euler' or 'rk4')");
+  }
+  if (const ojson* x = find(doc, "implicit_servo_damping")) {
+    if (!x->is_boolean()) r.fail("implicit_servo_damping", "expected true or false, got " + describe(*x));
+    c.implicit_servo_damping = x->get<bool>();
   }
   if (const ojson* x = find(doc, "max_velocity")) c.max_velocity = positive(r, *x, "max_velocity");
   if (const ojson* x = find(doc, "max_position")) c.max_position = positive(r, *x, "max_position");

@@ -80,6 +80,7 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
       contact_(model_, soles),
       actuators_(std::move(actuators)),
       config_(config) {
+  implicit_ = config_.implicit_servo_damping && config_.integrator == Integrator::SemiImplicitEuler;
   if (!ground_) throw std::invalid_argument("world: no ground");
   if (!(config_.dt > 0.0) || !std::isfinite(config_.dt) || config_.dt > 0.1)
     throw std::invalid_argument("world: dt must be in (0, 0.1] s, got " + num(config_.dt));
@@ -220,6 +221,12 @@ void World::integrate(const VecX& q, const VecX& vdt, VecX& out) const {
   for (int k = 0; k < model_.njoints; ++k) out[jq + k] += vdt[jv + k];
 }
 
+int World::actuatorIndex(const std::string& joint) const {
+  for (size_t a = 0; a < actuators_.size(); ++a)
+    if (actuators_[a].joint == joint) return static_cast<int>(a);
+  return -1;
+}
+
 void World::computeActuatorTorques(const VecX& q, const VecX& v) {
   tau_.setZero();
   for (size_t a = 0; a < actuators_.size(); ++a) {
@@ -237,7 +244,15 @@ void World::computeActuatorTorques(const VecX& q, const VecX& v) {
       }
     }
     const double lim = act_limit_[a];
+    const bool saturated = t >= lim || t <= -lim;
     tau_[iv] = t > lim ? lim : (t < -lim ? -lim : t);
+    // Linearly implicit damping (Euler): tau = K (w_d - v_new) = tau(v) - dt K qdd,
+    // unless the servo is at its limit (then its torque does not depend on v).
+    if (implicit_ && !saturated &&
+        (actuators_[a].mode == ActuatorMode::Velocity || actuators_[a].mode == ActuatorMode::Position))
+      data_.implicit_diagonal[iv] = config_.dt * act_gain_[a];
+    else
+      data_.implicit_diagonal[iv] = 0.0;
   }
 }
 
@@ -251,6 +266,9 @@ void World::evaluate(const VecX& q, const VecX& v, double t, bool update_anchors
   }
   computeActuatorTorques(q, v);
   qdd = abaWithKinematics(model_, data_, v, tau_, &fext_);
+  // Report the torque the implicit servos applied.
+  if (implicit_)
+    for (size_t a = 0; a < actuators_.size(); ++a) tau_[act_v_[a]] -= data_.implicit_diagonal[act_v_[a]] * qdd[act_v_[a]];
 }
 
 void World::readSensors() {

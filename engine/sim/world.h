@@ -107,6 +107,10 @@ struct WorldConfig {
   double max_velocity = 1.0e3;    // divergence guard [rad/s or m/s]
   double max_position = 1.0e4;    // divergence guard on |q| entries [m or rad]
   double zmp_min_force = 1.0;     // [N] below which the ZMP is not reported
+  // Semi-implicit Euler: the servos' damping K acts on the new velocity,
+  // (M + dt K) qdd = tau(v) - bias, so stiff servos on light links stay stable
+  // at any dt (docs/simulation.md). RK4 always treats it explicitly.
+  bool implicit_servo_damping = true;
   SensorNoise noise;
 };
 
@@ -137,6 +141,10 @@ class World {
   const WorldConfig& config() const { return config_; }
   const ContactModel& contact() const { return contact_; }
   const std::vector<ActuatorSpec>& actuators() const { return actuators_; }
+  // Model frame of sole s's force/torque sensor.
+  int sensorFrame(int sole) const { return sensor_frame_[sole]; }
+  // Index of the actuator on a joint, -1 if none.
+  int actuatorIndex(const std::string& joint) const;
 
   void setController(Controller* c) { controller_ = c; }
 
@@ -190,6 +198,7 @@ class World {
   std::vector<int> sensor_frame_;        // per sole: model frame of the F/T sensor
   WorldConfig config_;
   Controller* controller_ = nullptr;
+  bool implicit_ = false;                // implicit servo damping in use (Euler)
 
   SimState state_;
   std::vector<SoleWrench> wrenches_;
