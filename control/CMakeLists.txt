@@ -5,6 +5,7 @@ add_library(fulcrum_control
   torque_controller.cpp
   momentum_estimator.cpp
   balance.cpp
+  trajectory.cpp
 )
 add_library(fulcrum::control ALIAS fulcrum_control)
 target_link_libraries(fulcrum_control PUBLIC fulcrum::engine)

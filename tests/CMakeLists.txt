@@ -83,3 +83,6 @@ fulcrum_add_test(test_sim_noise sim_noise_test.cpp PREFIX "test_sim_noise.")
 # Balance inputs from IMU + encoders (docs/control.md).
 fulcrum_add_test(test_momentum_estimator momentum_estimator_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_balance balance_test.cpp LIBS fulcrum::control)
+
+# Joint motion tracking along keyframes (docs/control.md, "Motion tracking").
+fulcrum_add_test(test_trajectory trajectory_test.cpp LIBS fulcrum::control)
