@@ -111,7 +111,8 @@ class JointTrajectory {
 // Writes position-mode servo commands from a trajectory: for every actuator
 // driving a tracked joint, commands.value[a] = q_d and commands.rate[a] =
 // qdot_d (sim::ActuatorSpec, Position mode). Other actuators are left alone
-// (e.g. the ankles, driven by the contact-torque controllers).
+// (e.g. the ankles, driven by the contact-torque controllers). Keeps a reference
+// to the trajectory, which must outlive the commander.
 class TrajectoryCommander {
  public:
   // actuator_joint[a]: the joint id actuator a drives (or -1). Throws
