@@ -7,6 +7,7 @@ add_library(fulcrum_control
   momentum_estimator.cpp
   balance.cpp
   balance_controller.cpp
+  trajectory.cpp
 )
 add_library(fulcrum::control ALIAS fulcrum_control)
 target_link_libraries(fulcrum_control PUBLIC fulcrum::engine)
