@@ -83,3 +83,7 @@ fulcrum_add_test(test_sim_noise sim_noise_test.cpp PREFIX "test_sim_noise.")
 # Balance inputs from IMU + encoders (docs/control.md).
 fulcrum_add_test(test_momentum_estimator momentum_estimator_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_balance balance_test.cpp LIBS fulcrum::control)
+
+# The project's 26-DOF humanoid model (robots/models/humanoid26.urdf, docs/robots.md);
+# reads the visual shapes with urdfdom for the floor-clearance checks.
+fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfdom_model)
