@@ -85,5 +85,8 @@ fulcrum_add_test(test_momentum_estimator momentum_estimator_test.cpp LIBS fulcru
 fulcrum_add_test(test_balance balance_test.cpp LIBS fulcrum::control)
 
 # The project's 26-DOF humanoid model (robots/models/humanoid26.urdf, docs/robots.md);
-# reads the visual shapes with urdfdom for the floor-clearance checks.
-fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfdom_model)
+# reads the visual shapes with urdfdom for the floor-clearance checks and the key
+# poses printed in docs/robots.md; runs `fulcrum info` on the model.
+fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+add_dependencies(test_humanoid_model fulcrum)
+target_compile_definitions(test_humanoid_model PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

@@ -7,15 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
-#include <set>
-#include <sstream>
 
 #include <Eigen/Eigenvalues>
+#include <nlohmann/json.hpp>
 #include <urdf_parser/urdf_parser.h>
 
+#include "cli_run.h"
 #include "test_util.h"
 
 namespace fulcrum::test {
@@ -28,13 +27,16 @@ constexpr double kHipY = 0.045;       // hip and sole centre lateral offset
 constexpr double kSoleHalfX = 0.05;   // sole rectangle 0.10 x 0.06 m
 constexpr double kSoleHalfY = 0.03;
 
+// Engine order: urdfdom's depth-first order with children by joint name
+// (docs/robots.md, docs/conventions.md).
 const std::vector<std::string>& jointNames() {
   static const std::vector<std::string> names = {
       "l_hip_yaw", "l_hip_roll", "l_hip_pitch", "l_knee_pitch", "l_ankle_pitch", "l_ankle_roll",
       "r_hip_yaw", "r_hip_roll", "r_hip_pitch", "r_knee_pitch", "r_ankle_pitch", "r_ankle_roll",
+      "waist_yaw", "waist_pitch",
       "l_shoulder_pitch", "l_shoulder_roll", "l_upper_arm_yaw", "l_elbow_pitch", "l_wrist_yaw",
-      "r_shoulder_pitch", "r_shoulder_roll", "r_upper_arm_yaw", "r_elbow_pitch", "r_wrist_yaw",
-      "waist_yaw", "waist_pitch", "neck_yaw", "neck_pitch"};
+      "neck_yaw", "neck_pitch",
+      "r_shoulder_pitch", "r_shoulder_roll", "r_upper_arm_yaw", "r_elbow_pitch", "r_wrist_yaw"};
   return names;
 }
 
@@ -154,10 +156,7 @@ VecX standOn(const Model& m, const Pose& pose, const std::string& sole) {
 // Visual shapes read with urdfdom (independent of Fulcrum's loader): for each
 // link, the 8 corners of its box (cylinders: their bounding box) in the link frame.
 std::map<std::string, std::vector<Vec3>> linkCorners() {
-  std::ifstream in(kHumanoid);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(ss.str());
+  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(readWhole(kHumanoid));
   std::map<std::string, std::vector<Vec3>> out;
   if (!u) return out;
   for (const auto& [name, link] : u->links_) {
@@ -236,9 +235,7 @@ TEST(HumanoidModel, JointsAndDimensions) {
     EXPECT_EQ(m.nv, floating ? 32 : 26);
     EXPECT_EQ(m.nq, floating ? 33 : 26);
     EXPECT_EQ(m.nb, floating ? 27 : 26);
-    const std::set<std::string> got(m.joint_names.begin(), m.joint_names.end());
-    const std::set<std::string> want(jointNames().begin(), jointNames().end());
-    EXPECT_EQ(got, want);
+    EXPECT_EQ(m.joint_names, jointNames());
     for (JointType t : m.joint_types) EXPECT_EQ(t, JointType::Revolute);
     // 26 moving links + pelvis + imu, head_top, l/r ft, sole, hand_tip frames.
     EXPECT_EQ(static_cast<int>(m.frames.size()), 35);
@@ -445,8 +442,8 @@ TEST(HumanoidModel, KickPosesKeepTheCoMOverTheRightSole) {
     EXPECT_LT(std::abs(r.com.x()), kSoleHalfX - 0.01) << name;
     EXPECT_LT(std::abs(r.com.y()), kSoleHalfY - 0.01) << name;
     EXPECT_GE(r.lowest, -1e-12) << name;
-    std::printf("%-10s com - r_sole (%+.4f, %+.4f)  left foot lowest %.4f  left sole (%+.3f, %+.3f, %.3f)\n",
-                name, r.com.x(), r.com.y(), r.lowest_l_foot, r.l_sole.x(), r.l_sole.y(), r.l_sole.z());
+    std::printf("%-10s com - r_sole (%+.4f, %+.4f) com z %.4f  left foot lowest %.4f  left sole (%+.3f, %+.3f, %.3f)\n",
+                name, r.com.x(), r.com.y(), r.com.z(), r.lowest_l_foot, r.l_sole.x(), r.l_sole.y(), r.l_sole.z());
     if (std::string(name) == "kick_shift") {
       // Still in double support: the left sole flat on the floor.
       EXPECT_NEAR(r.l_sole.z(), 0.0, 1e-12);
@@ -478,6 +475,16 @@ TEST(HumanoidModel, KeyPoseTransitionsStaySupported) {
       EXPECT_NEAR(r.r_sole.z(), 0.0, 1e-12);
       EXPECT_GE(r.lowest, -1e-12) << i << " " << k;
     }
+  // Weight shift, both feet flat: the CoM moves from the midpoint to the right sole.
+  for (int k = 0; k <= 10; ++k) {
+    const PoseResult r = evaluate(m, blend({}, poseKickShift(), k / 10.0), "r_sole");
+    EXPECT_NEAR(r.l_sole.z(), 0.0, 1e-12) << k;
+    EXPECT_LT((r.l_sole_R - Mat3::Identity()).norm(), 1e-12) << k;
+    EXPECT_LT(std::abs(r.com.x()), 0.01) << k;
+    EXPECT_GT(r.com.y(), -kSoleHalfY) << k;
+    EXPECT_LT(r.com.y(), r.l_sole.y()) << k;
+    EXPECT_GE(r.lowest, -1e-12) << k;
+  }
   const std::vector<Pose> kick = {poseKickShift(), poseKickLift(), poseKickBack(), poseKickPass(),
                                   poseKickFront(), poseKickLift(), poseKickShift()};
   for (size_t i = 0; i + 1 < kick.size(); ++i)
@@ -489,14 +496,42 @@ TEST(HumanoidModel, KeyPoseTransitionsStaySupported) {
     }
 }
 
+// The keyframes printed in docs/robots.md are the ones checked here.
+TEST(HumanoidModel, DocumentedKeyPosesAreTheTestedOnes) {
+  const std::string doc = readWhole(std::string(FULCRUM_SOURCE_DIR) + "/docs/robots.md");
+  ASSERT_FALSE(doc.empty());
+  const size_t a = doc.find("```json\n");
+  ASSERT_NE(a, std::string::npos);
+  const size_t b = doc.find("```", a + 8);
+  ASSERT_NE(b, std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(doc.substr(a + 8, b - a - 8));
+  const std::map<std::string, std::map<std::string, Pose>> want = {
+      {"sit_pick_stand", {{"stand", {}}, {"crouch", poseCrouch()}, {"sit_reach", poseSitReach()}}},
+      {"kick",
+       {{"kick_shift", poseKickShift()}, {"kick_lift", poseKickLift()}, {"kick_back", poseKickBack()},
+        {"kick_pass", poseKickPass()}, {"kick_front", poseKickFront()}}}};
+  const Model m = load(false);
+  ASSERT_EQ(j.size(), want.size());
+  for (const auto& [group, poses] : want) {
+    ASSERT_TRUE(j.contains(group)) << group;
+    ASSERT_EQ(j[group].size(), poses.size()) << group;
+    for (const auto& [name, pose] : poses) {
+      ASSERT_TRUE(j[group].contains(name)) << name;
+      Pose got;
+      for (const auto& [joint, angle] : j[group][name].items()) {
+        EXPECT_GE(m.jointIndex(joint), 0) << name << ": " << joint;
+        got[joint] = angle.get<double>();
+      }
+      EXPECT_EQ(got, pose) << name;
+    }
+  }
+}
+
 // The model is self-contained: no meshes or package:// paths, nothing from the
 // shared robot folder, so it loads whether or not ../shared/robots exists.
 TEST(HumanoidModel, NeedsNoSharedRobots) {
-  std::ifstream in(kHumanoid);
-  ASSERT_TRUE(in.good()) << kHumanoid;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = readWhole(kHumanoid);
+  ASSERT_FALSE(text.empty()) << kHumanoid;
   EXPECT_EQ(text.find("filename="), std::string::npos);
   EXPECT_EQ(text.find("package://"), std::string::npos);
   EXPECT_EQ(text.find("<mesh"), std::string::npos);
@@ -506,13 +541,35 @@ TEST(HumanoidModel, NeedsNoSharedRobots) {
   EXPECT_NO_THROW(robots::loadUrdfString(text, "humanoid26.urdf", {true}));
 }
 
+// `fulcrum info` loads it, fixed and floating.
+TEST(HumanoidModel, FulcrumInfoLoadsIt) {
+  for (bool floating : {false, true}) {
+    std::vector<std::string> args = {"info", kHumanoid, "--json"};
+    if (floating) args.push_back("--floating");
+    const CliRun r = runCli(args);
+    ASSERT_TRUE(r.exited && r.status == 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["name"], "humanoid26");
+    EXPECT_EQ(j["base"], floating ? "floating" : "fixed");
+    EXPECT_EQ(j["links"], 35);
+    EXPECT_EQ(j["bodies"], floating ? 27 : 26);
+    EXPECT_EQ(j["nq"], floating ? 33 : 26);
+    EXPECT_EQ(j["nv"], floating ? 32 : 26);
+    EXPECT_NEAR(j["mass"].get<double>(), 8.0, 1e-9);
+    EXPECT_NEAR(j["height"].get<double>(), 0.54, 1e-12);  // sole frames to head_top
+    EXPECT_EQ(j["joints"].size(), 26u);
+    EXPECT_TRUE(j["warnings"].empty());
+  }
+}
+
 // urdfdom's own checker accepts the file (skipped when check_urdf is absent).
 TEST(HumanoidModel, CheckUrdfAccepts) {
   std::string tool;
   for (const char* p : {"/usr/bin/check_urdf", "/usr/local/bin/check_urdf"})
     if (std::filesystem::exists(p)) tool = p;
   if (tool.empty()) GTEST_SKIP() << "check_urdf not installed (package liburdfdom-tools)";
-  const std::string cmd = tool + " '" + kHumanoid + "' 2>&1";
+  const std::string cmd = "timeout -s KILL 60 " + tool + " " + shellQuote(kHumanoid) + " </dev/null 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string out;
