@@ -317,6 +317,7 @@ TEST(HumanoidModel, StandingGeometry) {
   EXPECT_LT((P("head_top").p - Vec3(0, 0, 0.54)).norm(), 1e-12);
   EXPECT_LT((P("l_hand_tip").p - Vec3(0, 0.09, 0.22)).norm(), 1e-12);
   for (const Frame& f : m.frames) EXPECT_LT((d.oMf[m.frameIndexOrThrow(f.name)].R - Mat3::Identity()).norm(), 1e-15);
+  ASSERT_EQ(linkCorners().size(), 27u);  // every link with mass has a shape
   EXPECT_NEAR(lowestPoint(m, d), 0.0, 1e-12);  // the soles touch the floor, nothing is below
 
   // CoM: above the soles' midpoint, at the height from the design table.
