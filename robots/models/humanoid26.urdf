@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   humanoid26: a small servo-driven humanoid like the testbed of Kajita et al.
-  (540 mm tall, 8 kg, 26 revolute joints). Written for Fulcrum by hand; no
+  (540 mm tall, 8 kg, 26 revolute joints). Designed for Fulcrum; no
   meshes, every link is a box or a cylinder. Described in docs/robots.md.
 
   Conventions
