@@ -416,24 +416,22 @@ TEST(Trajectory, ClosedLoopTrackingOnThePendulum) {
   ASSERT_EQ(acts[0].time_constant, 0.004);
   control::TrajectoryCommander commander(tr, model, acts);
   TrackingController ctrl(commander);
-  // The servo loops' stability under explicit integration (see
-  // SimActuator.VelocityLoopExplicitStabilityLimit): with both joints servoed
-  // the velocity loops are q'' = M^-1 G (w_d - q'), G = diag(J_j / T), whose rate
-  // is the largest eigenvalue of M^-1 G. Without armature (URDF has none) the
-  // pendulum's M is nearly singular (det M = 7.3e-4 against M_aa M_kk = 0.0224)
-  // and the rate is 1.5e4 /s: semi-implicit Euler needs dt < 2 / rate = 0.13 ms.
+  // The servo loops' stability (see SimActuator.VelocityLoopExplicitStabilityLimit):
+  // with both joints servoed the velocity loops are q'' = M^-1 G (w_d - q'),
+  // G = diag(J_j / T), whose rate is the largest eigenvalue of M^-1 G. Without
+  // armature (URDF has none) the pendulum's M is nearly singular (det M = 7.3e-4
+  // against M_aa M_kk = 0.0224) and the rate is 1.5e4 /s: with the servo damping
+  // explicit, semi-implicit Euler would need dt < 2 / rate = 0.13 ms. The World
+  // treats it implicitly (the default), so the default 0.25 ms step is used.
   Data d(model);
   crba(model, d, VecX::Zero(2));
   const Eigen::Matrix2d M = d.M, G = M.diagonal().asDiagonal() * (1.0 / acts[0].time_constant);
   const Eigen::Matrix2d MG = M.inverse() * G;
   const double rate = MG.eigenvalues().real().maxCoeff();
   sim::WorldConfig cfg;
-  EXPECT_GT(rate * cfg.dt, 2.0);  // the default 0.25 ms step is unstable for this rig
-  cfg.dt = 1e-4;
-  cfg.control_every = 10;  // the controller still at 1 kHz
-  ASSERT_LT(rate * cfg.dt, 2.0);
-  std::printf("servo loop rate %.4g 1/s: rate * dt = %.3g at 0.25 ms, %.3g at 0.1 ms\n", rate, rate * 2.5e-4,
-              rate * cfg.dt);
+  ASSERT_TRUE(cfg.implicit_servo_damping);
+  EXPECT_GT(rate * cfg.dt, 2.0);  // beyond the explicit loop's limit
+  std::printf("servo loop rate %.4g 1/s: rate * dt = %.3g at the default step\n", rate, rate * cfg.dt);
   sim::World w(model, std::make_shared<sim::StaticGround>(), {}, acts, cfg);
   w.setController(&ctrl);
   w.reset(VecX::Zero(2), VecX::Zero(2));
