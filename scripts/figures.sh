@@ -4,6 +4,7 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 FULCRUM="${FULCRUM_BUILD_DIR:-$ROOT/build}/apps/fulcrum"
-"$FULCRUM" bode --controller 1dof --ke 200 --output "$ROOT/docs/fig5_1dof_ke200.csv"
-"$FULCRUM" bode --controller 2dof --ke 200 --output "$ROOT/docs/fig7_2dof_ke200.csv" --plot "$ROOT/docs/fig7_bode_ke200.svg"
-echo "wrote docs/fig5_1dof_ke200.csv docs/fig7_2dof_ke200.csv docs/fig7_bode_ke200.svg"
+# Analytic curves with the responses measured in simulation as markers (--measure).
+"$FULCRUM" bode --controller 1dof --ke 200 --measure --output "$ROOT/docs/fig5_1dof_ke200.csv" --plot "$ROOT/docs/fig5_bode_ke200.svg"
+"$FULCRUM" bode --controller 2dof --ke 200 --measure --output "$ROOT/docs/fig7_2dof_ke200.csv" --plot "$ROOT/docs/fig7_bode_ke200.svg"
+echo "wrote docs/fig5_1dof_ke200.csv docs/fig5_bode_ke200.svg docs/fig7_2dof_ke200.csv docs/fig7_bode_ke200.svg"

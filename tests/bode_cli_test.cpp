@@ -81,6 +81,15 @@ TEST(Bode, WritesCsvAndPlotFiles) {
   while ((pos = ps.str().find("<polyline", pos)) != std::string::npos) ++n, ++pos;
   EXPECT_EQ(n, 4u);
   EXPECT_FALSE(std::filesystem::exists(csv + ".tmp"));
+  // 1DOF alone (like Fig. 5): two curves.
+  const CliRun one = runCli({"bode", "--controller", "1dof", "--ke", "200", "--output", csv, "--plot", svg});
+  ASSERT_EQ(one.status, 0) << one.err;
+  std::ifstream p1(svg);
+  std::stringstream ps1;
+  ps1 << p1.rdbuf();
+  n = 0, pos = 0;
+  while ((pos = ps1.str().find("<polyline", pos)) != std::string::npos) ++n, ++pos;
+  EXPECT_EQ(n, 2u);
 }
 
 TEST(Bode, BadOptionsGiveOneLineUsageErrors) {
@@ -117,7 +126,7 @@ TEST(Bode, MeasureAppendsSimulatedResponses) {
     EXPECT_NEAR(row[8], row[4], 5.0) << row[0] << " Hz";
   }
   const std::string svg = scratchFile("bode_measured.svg");
-  const CliRun p = runCli({"bode", "--controller", "1dof", "--ke", "200", "--freqs", "1", "--measure", "--plot", svg});
+  const CliRun p = runCli({"bode", "--controller", "2dof", "--ke", "200", "--freqs", "1", "--measure", "--plot", svg});
   ASSERT_EQ(p.status, 0) << p.err;
   std::ifstream in(svg);
   std::stringstream text;

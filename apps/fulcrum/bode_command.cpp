@@ -62,7 +62,8 @@ struct MeasuredCurves {
 
 // Log-log plot of |G1| and |G2/k_e| for both controllers (2DOF solid, 1DOF dashed),
 // with the measured points as markers (2DOF circles, 1DOF squares) when given.
-std::string svgPlot(const TorqueLoopGains& g, double ke, const MeasuredCurves& meas) {
+// With kind == OneDof only the 1DOF curves are drawn (like Fig. 5).
+std::string svgPlot(const TorqueLoopGains& g, double ke, const MeasuredCurves& meas, TorqueController kind) {
   const std::vector<double> f = control::logSpace(0.1, 100.0, 241);
   const double W = 720, H = 480, x0 = 70, y0 = 20, pw = 620, ph = 400;
   const double fmin = -1, fmax = 2, mmin = -3, mmax = 1;  // log10 ranges
@@ -103,7 +104,11 @@ std::string svgPlot(const TorqueLoopGains& g, double ke, const MeasuredCurves& m
                           {TorqueController::OneDof, false, "#1f77b4", "4,4", "G1 1DOF"},
                           {TorqueController::OneDof, true, "#d62728", "4,4", "G2/ke 1DOF"}};
   int row = 0;
-  for (const Curve& c : curves) {
+  for (Curve c : curves) {
+    if (kind == TorqueController::OneDof) {
+      if (c.kind != TorqueController::OneDof) continue;
+      c.dash = "";  // alone: solid
+    }
     s << "<polyline fill=\"none\" stroke=\"" << c.color << "\" stroke-width=\"2\"";
     if (*c.dash) s << " stroke-dasharray=\"" << c.dash << "\"";
     s << " points=\"";
@@ -129,8 +134,8 @@ std::string svgPlot(const TorqueLoopGains& g, double ke, const MeasuredCurves& m
     }
   }
   if (!meas.one.empty() || !meas.two.empty())
-    s << "<text x=\"" << x0 + 10 << "\" y=\"" << y0 + 20 + 18 * row + 4
-      << "\">markers: measured in simulation (2DOF o, 1DOF []) </text>\n";
+    s << "<text x=\"" << x0 + 10 << "\" y=\"" << y0 + 20 + 18 * row + 4 << "\">markers: measured in simulation ("
+      << (kind == TorqueController::OneDof ? "[]" : "2DOF o, 1DOF []") << ")</text>\n";
   s << "<text x=\"" << x0 + pw - 260 << "\" y=\"" << y0 + 16 << "\">P = " << g.P.str() << ", k_e = " << ke
     << " N m/rad</text>\n</svg>\n";
   return s.str();
@@ -149,7 +154,9 @@ BodeCommand::BodeCommand(CLI::App& app) {
   cmd_->add_option("--CA", ca_, "2DOF feedback C_A (default 0.083)");
   cmd_->add_option("--CB", cb_, "2DOF controller C_B (default pi:0.25,8.33 = (0.25 s + 8.33)/s)");
   cmd_->add_option("-o,--output", output_, "Write the CSV here instead of standard output");
-  cmd_->add_option("--plot", plot_, "Also write an SVG log-log plot of both controllers (like Fig. 7)");
+  cmd_->add_option("--plot", plot_,
+                   "Also write an SVG log-log plot: 2dof overlays both controllers (like Fig. 7), 1dof shows it alone "
+                   "(like Fig. 5)");
   cmd_->add_flag("--measure", measure_,
                  "Also measure the responses in simulation (servo + compliant sole, 1 kHz controller) and append "
                  "measured_* columns; the plot gets the measured points");
@@ -210,10 +217,11 @@ int BodeCommand::run() const {
     if (measure_) {
       for (double x : control::logSpace(0.1, 100.0, 10)) {
         meas.one.push_back(control::measureTorqueResponse(TorqueController::OneDof, g, rig, x));
-        meas.two.push_back(control::measureTorqueResponse(TorqueController::TwoDof, g, rig, x));
+        if (kind == TorqueController::TwoDof)
+          meas.two.push_back(control::measureTorqueResponse(TorqueController::TwoDof, g, rig, x));
       }
     }
-    writeAtomically(plot_, svgPlot(g, ke_, meas));
+    writeAtomically(plot_, svgPlot(g, ke_, meas, kind));
   }
   return kExitOk;
 }
