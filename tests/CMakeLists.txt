@@ -95,3 +95,4 @@ fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfd
 add_dependencies(test_humanoid_model fulcrum)
 target_compile_definitions(test_humanoid_model PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 fulcrum_add_test(test_balance_pendulum balance_pendulum_test.cpp LIBS fulcrum::control)
+fulcrum_add_test(test_balance_humanoid balance_humanoid_test.cpp LIBS fulcrum::control)
