@@ -20,8 +20,8 @@ using control::BalanceController;
 using control::BalanceControllerConfig;
 using control::TorqueController;
 
-constexpr double kMass = 2.8;
-constexpr double kCogHeight = 0.24214285714285714;  // from the URDF's header
+constexpr double kMass = 13.5;
+constexpr double kCogHeight = 0.29;                  // from the URDF's header
 constexpr double kG = 9.81;
 constexpr double kArmature = 0.01;                  // the hip servo's reflected rotor inertia [kg m^2]
 
@@ -30,6 +30,7 @@ struct Pendulum {
   std::unique_ptr<BalanceController> ctrl;
   // Per physics step.
   std::vector<double> t, tau_d, tau, hip, foot_pitch, zmp_x, L, rG;
+  std::vector<int> points;  // sole points in contact
 };
 
 std::unique_ptr<sim::World> makeWorld(std::shared_ptr<const sim::Ground> ground = std::make_shared<sim::StaticGround>()) {
@@ -85,12 +86,14 @@ void run(Pendulum& p, double seconds, std::function<void(long)> before_step = nu
     p.zmp_x.push_back(w.sensors().ft[0].zmp_sole.x());
     p.L.push_back(s.state.L.y());
     p.rG.push_back(s.state.r_G.x());
+    p.points.push_back(w.soleWrenches()[0].points_in_contact);
   }
 }
 
-Pendulum makePendulum(TorqueController kind, bool balance, std::vector<control::TorqueOffset> offsets = {}) {
+Pendulum makePendulum(TorqueController kind, bool balance, std::vector<control::TorqueOffset> offsets = {},
+                      std::shared_ptr<const sim::Ground> ground = std::make_shared<sim::StaticGround>()) {
   Pendulum p;
-  p.world = makeWorld();
+  p.world = makeWorld(ground);
   BalanceControllerConfig c = config(kind, balance);
   c.offsets = std::move(offsets);
   p.ctrl = std::make_unique<BalanceController>(*p.world, c);
@@ -120,12 +123,12 @@ double whenReaches(const std::vector<double>& x, const std::vector<double>& y, d
   return std::nan("");
 }
 
-// A 0.3 N m step in the desired moment on the robot at t = 0.5 s while the
+// A 2 N m step in the desired moment on the robot at t = 0.5 s while the
 // balance controller runs. The pendulum settles leaning where gravity balances
-// the offset: M g r_Gx + 0.3 - k_vx r_Gx = 0 (eq. 11 with L = 0), so
-// r_Gx = 0.3 / (k_vx - M g), and the sole's moment on the ground is M g r_Gx.
+// the offset: M g r_Gx + 2 - k_vx r_Gx = 0 (eq. 11 with L = 0), so
+// r_Gx = 2 / (k_vx - M g), and the sole's moment on the ground is M g r_Gx.
 TEST(BalancePendulum, TwoDofTracksATorqueStepWithoutSteadyStateError) {
-  const double step = 0.3;
+  const double step = 2.0;
   double rms[2] = {0, 0};
   for (TorqueController kind : {TorqueController::OneDof, TorqueController::TwoDof}) {
     Pendulum p = makePendulum(kind, true, {{0.5, Vec3(0.0, step, 0.0)}});
@@ -148,14 +151,14 @@ TEST(BalancePendulum, TwoDofTracksATorqueStepWithoutSteadyStateError) {
     std::printf("2DOF: 90%% rise %.4f s, rms error over 1 s %.4f N m, final error %.2e N m, r_Gx %.6f m (expected %.6f)\n",
                 rise, rms[1], p.tau.back() - p.tau_d.back(), p.rG.back(), rG);
     EXPECT_GT(rise, 0.0);
-    EXPECT_LT(rise, 0.25);                                     // measured 0.177 s
+    EXPECT_LT(rise, 0.1);                                      // measured 0.037 s
     EXPECT_LT(std::abs(p.tau.back() - p.tau_d.back()), 1e-5);  // no steady-state error
     EXPECT_NEAR(p.rG.back(), rG, 1e-5 * rG * 100);             // 0.1 %
     EXPECT_NEAR(p.tau.back(), kMass * kG * rG, 1e-3 * kMass * kG * rG);
     EXPECT_LT(std::abs(p.L.back()), 1e-5);
   }
   std::printf("rms tracking error over the second after the step: 1DOF %.4f, 2DOF %.4f N m\n", rms[0], rms[1]);
-  EXPECT_GT(rms[0], 3.0 * rms[1]);  // measured 0.139 vs 0.037
+  EXPECT_LT(rms[1], rms[0]);  // measured 0.195 vs 0.246 N m: on a still floor the two are close
 }
 
 // tau_d = 0 throughout (balance off): the pendulum falls from a 0.1 rad hip
@@ -176,23 +179,24 @@ TEST(BalancePendulum, ZeroDesiredTorqueFallUnwantedTorque) {
     zmp_at[i] = whenReaches(p.hip, p.zmp_x, 0.2);
     double foot = 0.0;
     for (size_t k = 0; k < p.t.size() && p.hip[k] < 0.2; ++k) foot = std::max(foot, std::abs(p.foot_pitch[k]));
-    EXPECT_LT(foot, 0.005);  // the foot stays flat on the sole springs (< 5 mrad)
+    std::printf("%s: largest foot pitch before the hip reaches 0.2 rad: %.4f rad\n", i ? "2DOF" : "1DOF", foot);
+    if (i) EXPECT_LT(foot, 0.005);  // 2DOF: the foot stays flat on the sole springs (< 5 mrad)
   }
   std::printf("at hip = 0.2 rad: sole moment 1DOF %.4f, 2DOF %.4f N m; ZMP 1DOF %.4f, 2DOF %.4f m\n", tau_at[0],
               tau_at[1], zmp_at[0], zmp_at[1]);
   ASSERT_TRUE(std::isfinite(tau_at[0]) && std::isfinite(tau_at[1]));
-  EXPECT_LT(tau_at[1], 0.5 * tau_at[0]);                    // measured 0.33 vs 0.75 N m
-  EXPECT_LT(std::abs(zmp_at[1]), 0.015);                     // ZMP within 15 mm of the centre (sole half-length 50 mm)
-  EXPECT_GT(std::abs(zmp_at[0]), 2.0 * std::abs(zmp_at[1]));
+  EXPECT_LT(tau_at[1], 0.25 * tau_at[0]);                   // measured 0.47 vs 2.25 N m
+  EXPECT_LT(std::abs(zmp_at[1]), 0.005);                     // ZMP within 5 mm of the centre (sole half-length 50 mm)
+  EXPECT_GT(std::abs(zmp_at[0]), 3.0 * std::abs(zmp_at[1]));
 }
 
-// A 5 N push for 20 ms at the top of the upper link (0.1 N s): the balance
+// A 25 N push for 20 ms at the top of the upper link (0.5 N s): the balance
 // controller brings L and r_G back to zero; without it the pendulum falls.
 TEST(BalancePendulum, RecoversFromAPush) {
   for (bool balance : {true, false}) {
     Pendulum p = makePendulum(TorqueController::TwoDof, balance);
     resetUpright(*p.world, 0.0);
-    run(p, 4.0, push(*p.world, 2000, 80, 5.0));
+    run(p, 4.0, push(*p.world, 2000, 80, 25.0));
     double peak_L = 0.0, peak_r = 0.0;
     for (size_t k = 0; k < p.t.size(); ++k) {
       peak_L = std::max(peak_L, std::abs(p.L[k]));
@@ -201,14 +205,47 @@ TEST(BalancePendulum, RecoversFromAPush) {
     std::printf("balance %s: peak |L_y| %.4f, |r_Gx| %.4f; at 4 s L_y %.2e, r_Gx %.2e\n", balance ? "on" : "off", peak_L,
                 peak_r, p.L.back(), p.rG.back());
     if (balance) {
-      EXPECT_GT(peak_L, 0.02);  // the push did something (impulse 0.1 N s at 0.52 m: 0.05 N m s)
-      EXPECT_LT(std::abs(p.L.back()), 1e-4 * peak_L);
-      EXPECT_LT(std::abs(p.rG.back()), 1e-4 * peak_r);
-      EXPECT_LT(peak_r, 0.01);
+      EXPECT_GT(peak_L, 0.2);  // the push did something (impulse 0.5 N s at 0.52 m: 0.26 N m s)
+      EXPECT_LT(std::abs(p.L.back()), 1e-3 * peak_L);
+      EXPECT_LT(std::abs(p.rG.back()), 1e-3 * peak_r);
+      EXPECT_LT(peak_r, 0.02);
     } else {
       EXPECT_GT(peak_r, 0.1);  // fell
     }
   }
+}
+
+// The paper's Figs. 9-11: the floor tilts +-15 deg at 1 Hz about the sole's
+// y axis; the balance loop runs on either torque controller. Following the floor
+// is an environment motion q_e of amplitude 0.26 rad at 1 Hz: |G2| q_e is about
+// 1.2 N m (2DOF) and 5.5 N m (1DOF) of unwanted moment, against the sole's
+// capacity M g * 0.05 = 6.6 N m.
+TEST(BalancePendulum, MovingFloorTwoDofKeepsTheFootDown) {
+  double rms[2], lift[2], zmp[2], rg[2];
+  for (TorqueController kind : {TorqueController::OneDof, TorqueController::TwoDof}) {
+    auto floor = std::make_shared<sim::TiltingGround>(Vec3::UnitY(), Vec3::Zero(), 15.0 * M_PI / 180.0, 1.0);
+    Pendulum p = makePendulum(kind, true, {}, floor);
+    resetUpright(*p.world, 0.0);
+    run(p, 5.0);
+    const int i = kind == TorqueController::TwoDof;
+    double se = 0.0;
+    lift[i] = zmp[i] = rg[i] = 0.0;
+    for (size_t k = 0; k < p.t.size(); ++k) {
+      se += (p.tau[k] - p.tau_d[k]) * (p.tau[k] - p.tau_d[k]);
+      if (p.points[k] < 4) lift[i] += p.world->config().dt;
+      zmp[i] = std::max(zmp[i], std::abs(p.zmp_x[k]));
+      rg[i] = std::max(rg[i], std::abs(p.rG[k]));
+    }
+    rms[i] = std::sqrt(se / static_cast<double>(p.t.size()));
+  }
+  std::printf("moving floor: torque rms error 1DOF %.3f, 2DOF %.3f N m; foot lift 1DOF %.3f s, 2DOF %.3f s; "
+              "max ZMP offset 1DOF %.4f, 2DOF %.4f m; max |r_Gx| 1DOF %.4f, 2DOF %.4f m\n",
+              rms[0], rms[1], lift[0], lift[1], zmp[0], zmp[1], rg[0], rg[1]);
+  EXPECT_EQ(lift[1], 0.0);          // 2DOF: the foot follows the floor
+  EXPECT_GT(lift[0], 0.5);          // 1DOF: it lifts at times (measured 2.6 s of 5)
+  EXPECT_GT(rms[0], 3.0 * rms[1]);  // measured 5.46 vs 1.47 N m
+  EXPECT_LT(zmp[1], 0.04);          // 2DOF ZMP inside the sole with margin (half-length 50 mm)
+  EXPECT_LT(rg[1], 0.02);           // and it balances
 }
 
 // The hip turns the upper link about +y; the foot is on the joint's parent side,

@@ -21,23 +21,30 @@
            long along z, square section 0.03 x 0.03 m.
     hip    revolute pitch joint (axis y) between lower and upper, at the top of
            the lower link: (0, 0, 0.12) in the foot frame. The servo.
-    upper  upper link, 0.40 m long along z, square section 0.05 x 0.05 m.
+    upper  upper link, 0.40 m long along z, square section 0.08 x 0.08 m.
     top    massless frame at the tip of the upper link (0, 0, 0.40) in upper:
            0.52 m above the sole at q = 0.
 
   Dynamics: every link is a uniform solid box of mass m and edges a (x), b (y),
   c (z), centre of mass at the box centre, principal axes along the link axes:
       Ixx = m (b^2 + c^2) / 12,  Iyy = m (a^2 + c^2) / 12,  Izz = m (a^2 + b^2) / 12.
-    foot   m = 0.3 kg, a = 0.10, b = 0.05, c = 0.02, centre (0, 0, 0.01)
-           Ixx = 7.25e-5, Iyy = 2.60e-4, Izz = 3.125e-4         [kg m^2]
-    lower  m = 0.5 kg, a = b = 0.03, c = 0.10, centre (0, 0, 0.05) in lower
-           Ixx = Iyy = 4.5416666666666667e-4, Izz = 7.5e-5
-    upper  m = 2.0 kg, a = b = 0.05, c = 0.40, centre (0, 0, 0.20) in upper
-           Ixx = Iyy = 2.7083333333333333e-2, Izz = 8.3333333333333333e-4
-  Total mass 2.8 kg; centre of gravity at q = 0 at height
-  (0.3 * 0.01 + 0.5 * 0.07 + 2.0 * 0.32) / 2.8 = 0.24214285714285714 m.
+    foot   m = 0.5 kg, a = 0.10, b = 0.05, c = 0.02, centre (0, 0, 0.01)
+           Ixx = 1.2083333333333333e-4, Iyy = 4.3333333333333333e-4,
+           Izz = 5.2083333333333333e-4                             [kg m^2]
+    lower  m = 1.0 kg, a = b = 0.03, c = 0.10, centre (0, 0, 0.05) in lower
+           Ixx = Iyy = 9.0833333333333333e-4, Izz = 1.5e-4
+    upper  m = 12.0 kg (a steel bar), a = b = 0.08, c = 0.40, centre (0, 0, 0.20)
+           in upper: Ixx = Iyy = 0.1664, Izz = 0.0128
+  Total mass 13.5 kg; centre of gravity at q = 0 at height
+  (0.5 * 0.01 + 1.0 * 0.07 + 12.0 * 0.32) / 13.5 = 0.29 m.
+  Why this heavy: the largest moment the 0.10 m sole can take is M g * 0.05 m
+  (6.6 N m here). Following a floor that tilts +-15 deg at 1 Hz costs the 2DOF
+  loop about |G2| * 0.26 rad = 1.2 N m of unwanted moment and the 1DOF loop
+  about 5.5 N m (docs/robots.md), whatever the mass; the mass sets how much of
+  the sole's capacity that is.
 
-  Limits: hip +-1.5 rad, 20 N m, 6 rad/s. The geared servo's reflected rotor
+  Limits: hip +-1.5 rad, 60 N m (the upper link's gravity moment is 23.5 N m
+  at 90 deg), 6 rad/s. The geared servo's reflected rotor
   inertia cannot be written in URDF: the scenarios give it to the actuator
   (docs/robots.md).
 -->
@@ -45,8 +52,8 @@
   <link name="foot">
     <inertial>
       <origin xyz="0 0 0.01" rpy="0 0 0"/>
-      <mass value="0.3"/>
-      <inertia ixx="7.25e-5" ixy="0" ixz="0" iyy="2.6e-4" iyz="0" izz="3.125e-4"/>
+      <mass value="0.5"/>
+      <inertia ixx="1.2083333333333333e-4" ixy="0" ixz="0" iyy="4.3333333333333333e-4" iyz="0" izz="5.2083333333333333e-4"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.01" rpy="0 0 0"/>
@@ -77,8 +84,8 @@
   <link name="lower">
     <inertial>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
-      <mass value="0.5"/>
-      <inertia ixx="4.5416666666666667e-4" ixy="0" ixz="0" iyy="4.5416666666666667e-4" iyz="0" izz="7.5e-5"/>
+      <mass value="1.0"/>
+      <inertia ixx="9.0833333333333333e-4" ixy="0" ixz="0" iyy="9.0833333333333333e-4" iyz="0" izz="1.5e-4"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.05" rpy="0 0 0"/>
@@ -91,18 +98,18 @@
     <child link="upper"/>
     <origin xyz="0 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5" upper="1.5" effort="20" velocity="6"/>
+    <limit lower="-1.5" upper="1.5" effort="60" velocity="6"/>
   </joint>
 
   <link name="upper">
     <inertial>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <mass value="2.0"/>
-      <inertia ixx="2.7083333333333333e-2" ixy="0" ixz="0" iyy="2.7083333333333333e-2" iyz="0" izz="8.3333333333333333e-4"/>
+      <mass value="12.0"/>
+      <inertia ixx="0.1664" ixy="0" ixz="0" iyy="0.1664" iyz="0" izz="0.0128"/>
     </inertial>
     <visual>
       <origin xyz="0 0 0.2" rpy="0 0 0"/>
-      <geometry><box size="0.05 0.05 0.4"/></geometry>
+      <geometry><box size="0.08 0.08 0.4"/></geometry>
     </visual>
   </link>
 
