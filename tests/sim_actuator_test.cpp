@@ -399,6 +399,21 @@ TEST(SimActuator, VelocityLoopExplicitStabilityLimit) {
   const Model model = b.build();
   // J = 0: the World takes M_jj = I_b. (M^-1)_jj = 1/I_f + 1/I_b for this rig.
   const double lambda = (I_b / kT) * (1 / I_f + 1 / I_b);
+  // Runs the rig for 3000 steps with w_d = 1; returns whether it diverged and the final joint rate.
+  auto spin = [&](const WorldConfig& cfg) {
+    ActuatorSpec a;
+    a.joint = "joint";
+    World w(model, std::make_shared<sim::StaticGround>(), {}, {a}, cfg);
+    FunctionController ctrl([](double) { return 1.0; });
+    w.setController(&ctrl);
+    w.reset(model.neutral(), VecX::Zero(model.nv));
+    try {
+      for (int i = 0; i < 3000; ++i) w.step();
+    } catch (const sim::SimulationError&) {
+      return std::make_pair(true, w.state().v[6]);
+    }
+    return std::make_pair(false, w.state().v[6]);
+  };
   for (sim::Integrator integ : {sim::Integrator::SemiImplicitEuler, sim::Integrator::RK4}) {
     const double limit = (integ == sim::Integrator::RK4 ? 2.785293563 : 2.0) / lambda;
     for (double factor : {0.9, 1.1}) {
@@ -407,25 +422,14 @@ TEST(SimActuator, VelocityLoopExplicitStabilityLimit) {
       cfg.control_every = 1;
       cfg.integrator = integ;
       cfg.implicit_servo_damping = false;  // the explicit loop's limit
-      ActuatorSpec a;
-      a.joint = "joint";
-      World w(model, std::make_shared<sim::StaticGround>(), {}, {a}, cfg);
-      FunctionController ctrl([](double) { return 1.0; });
-      w.setController(&ctrl);
-      w.reset(model.neutral(), VecX::Zero(model.nv));
-      bool diverged = false;
-      try {
-        for (int i = 0; i < 3000; ++i) w.step();
-      } catch (const sim::SimulationError&) {
-        diverged = true;
-      }
+      const auto [diverged, rate] = spin(cfg);
       SCOPED_TRACE(std::string(sim::integratorName(integ)) + ", dt = " + std::to_string(factor) + " x limit (" +
                    std::to_string(limit * 1e6) + " us)");
       if (factor < 1.0) {
         EXPECT_FALSE(diverged);
-        EXPECT_NEAR(w.state().v[6], 1.0, 1e-6);  // q' -> w_d
+        EXPECT_NEAR(rate, 1.0, 1e-6);  // q' -> w_d
       } else {
-        EXPECT_TRUE(diverged || std::abs(w.state().v[6] - 1.0) > 1.0);
+        EXPECT_TRUE(diverged || std::abs(rate - 1.0) > 1.0);
       }
     }
   }
@@ -436,14 +440,9 @@ TEST(SimActuator, VelocityLoopExplicitStabilityLimit) {
     WorldConfig cfg;
     cfg.dt = dt;
     cfg.control_every = 1;
-    ActuatorSpec a;
-    a.joint = "joint";
-    World w(model, std::make_shared<sim::StaticGround>(), {}, {a}, cfg);
-    FunctionController ctrl([](double) { return 1.0; });
-    w.setController(&ctrl);
-    w.reset(model.neutral(), VecX::Zero(model.nv));
-    for (int i = 0; i < 3000; ++i) w.step();
-    EXPECT_NEAR(w.state().v[6], 1.0, 1e-6) << "implicit, dt = " << dt;
+    const auto [diverged, rate] = spin(cfg);
+    EXPECT_FALSE(diverged) << "implicit, dt = " << dt;
+    EXPECT_NEAR(rate, 1.0, 1e-6) << "implicit, dt = " << dt;
   }
   // Explicitly, with the paper's dt = 0.25 ms this rig needs (M^-1)_jj < 2 T / (J dt):
   // an armature (reflected rotor inertia) of ~ J dt / (2 T) on the joint.
