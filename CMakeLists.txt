@@ -22,6 +22,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # Where the shared robot models live (tests skip when the folder is absent).
 set(FULCRUM_SHARED_ROBOTS "${CMAKE_SOURCE_DIR}/../shared/robots" CACHE PATH "Folder of public robot URDFs")

@@ -18,9 +18,22 @@ add_executable(fulcrum
   fulcrum/commands.cpp
   fulcrum/sim_commands.cpp
   fulcrum/bode_command.cpp
+  fulcrum/run_command.cpp
 )
 target_link_libraries(fulcrum PRIVATE
   fulcrum::engine fulcrum::robots fulcrum::sim_io fulcrum::control CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(fulcrum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(fulcrum PRIVATE
   FULCRUM_BUNDLED_ROBOT="${PROJECT_SOURCE_DIR}/robots/models/pendulum_foot.urdf")
+
+# YAML scenarios and their runner (docs/scenarios.md): the library behind
+# `fulcrum run`, usable by tests and other tools.
+add_library(fulcrum_scenario
+  scenario/load.cpp
+  scenario/runner.cpp
+)
+add_library(fulcrum::scenario ALIAS fulcrum_scenario)
+target_include_directories(fulcrum_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fulcrum_scenario PUBLIC fulcrum::sim_io fulcrum::control fulcrum::robots PRIVATE yaml-cpp)
+target_link_libraries(fulcrum PRIVATE fulcrum::scenario)
+target_compile_definitions(fulcrum PRIVATE FULCRUM_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_run.py")

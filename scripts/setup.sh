@@ -10,7 +10,7 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev liburdfdom-dev liburdfdom-tools
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev python3-matplotlib
   libmujoco-dev libqhull-dev
 )
 

@@ -6,6 +6,7 @@
 //   fulcrum simulate SCENARIO.json [--log OUT.flog] [--checkpoint-at K --checkpoint FILE] [--resume FILE]
 //   fulcrum replay LOG.flog
 //   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE]
+//   fulcrum run SCENARIO.yaml [--out DIR] [--quiet] [--duration S] [--figures]
 //   fulcrum bode --controller 1dof|2dof --ke K [--freqs F1,F2,...] [--plot FILE.svg]
 //
 // Every failure prints one line "fulcrum: error: ..." on stderr and exits with
@@ -23,6 +24,7 @@
 #include "fulcrum/commands.h"
 #include "fulcrum/common.h"
 #include "fulcrum/bode_command.h"
+#include "fulcrum/run_command.h"
 #include "fulcrum/sim_commands.h"
 
 namespace {
@@ -59,13 +61,14 @@ int run(int argc, char** argv) {
 
   SimCommands sim(app);  // simulate, replay, log-csv (docs/logs.md)
   BodeCommand bode(app);  // bode (docs/control.md)
+  RunCommand run_cmd(app);  // run (docs/scenarios.md)
 
   // CLI11 would call a mistyped command a missing one: name it instead.
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string cmd = argv[1];
-    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && !SimCommands::isCommand(cmd))
+    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && cmd != "run" && !SimCommands::isCommand(cmd))
       return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, " +
-                                     SimCommands::names() + ", bode; run 'fulcrum --help')");
+                                     SimCommands::names() + ", bode, run; run 'fulcrum --help')");
   }
   try {
     app.parse(argc, argv);
@@ -79,6 +82,7 @@ int run(int argc, char** argv) {
   if (*demo) return runDemo();
   if (sim.parsed()) return sim.run();
   if (bode.parsed()) return bode.run();
+  if (run_cmd.parsed()) return run_cmd.run();
   return fail(kExitBadUsage, "no command given (run 'fulcrum --help' for usage)");
 }
 

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "engine/sim/scenario_json.h"
 #include "engine/version.h"
 #include "fulcrum/common.h"
+#include "scenario/scenario.h"
 
 namespace fulcrum::cli {
 
@@ -187,15 +189,29 @@ int replay(const ReplayOptions& opt) {
   const LogReader log(opt.log);
   const ojson& h = log.header();
   const std::string source = log.path() + " (recorded scenario)";
+  // A YAML scenario's log (fulcrum run) keeps the YAML text: the scenario
+  // library rebuilds its world and controller; otherwise a JSON scenario.
+  std::unique_ptr<scenario::Runner> yaml = scenario::makeReplayRunner(h, log.path());
+  std::unique_ptr<ScenarioRun> json_run;
   Scenario sc;
-  try {
-    const std::string spath = h.at("scenario_path").get<std::string>();
-    sc = parseScenario(h.at("scenario"), source, std::filesystem::path(spath).parent_path().string());
-    sc.model_path = h.at("model_path").get<std::string>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(log.path() + ": corrupt header: " + e.what());
+  if (!yaml) {
+    try {
+      const std::string spath = h.at("scenario_path").get<std::string>();
+      sc = parseScenario(h.at("scenario"), source, std::filesystem::path(spath).parent_path().string());
+      sc.model_path = h.at("model_path").get<std::string>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(log.path() + ": corrupt header: " + e.what());
+    }
+    json_run = std::make_unique<ScenarioRun>(sc);
+  } else {
+    sc = yaml->run().scenario();
   }
-  ScenarioRun run(sc);
+  ScenarioRun& run = yaml ? yaml->run() : *json_run;
+  // The next step with the scenario's own external input (after a recorded divergence).
+  auto stepScripted = [&]() {
+    if (yaml) yaml->step();
+    else run.step();
+  };
   World& world = run.world();
   if (run.modelHash() != log.modelHash()) {
     std::string why;
@@ -269,7 +285,7 @@ int replay(const ReplayOptions& opt) {
     const double t = static_cast<double>(step) * world.config().dt;
     std::string replayed;
     try {
-      run.step();
+      stepScripted();
     } catch (const SimulationError& e) {
       replayed = e.what();
     }
