@@ -94,3 +94,9 @@ fulcrum_add_test(test_trajectory trajectory_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
 add_dependencies(test_humanoid_model fulcrum)
 target_compile_definitions(test_humanoid_model PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# YAML scenarios and `fulcrum run` (docs/scenarios.md); tests are named
+# scenario.* so that `ctest -R scenario` selects them.
+fulcrum_add_test(test_scenario scenario_test.cpp LIBS fulcrum::scenario nlohmann_json::nlohmann_json PREFIX "scenario.")
+add_dependencies(test_scenario fulcrum)
+target_compile_definitions(test_scenario PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

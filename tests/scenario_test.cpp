@@ -1,0 +1,294 @@
+// YAML scenarios and `fulcrum run` (docs/scenarios.md): the loader's errors,
+// the outputs, determinism, replay of the run's log, and the metrics on cases
+// with a known answer.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_run.h"
+#include "engine/sim/log.h"
+#include "scenario/scenario.h"
+
+namespace fs = std::filesystem;
+using fulcrum::test::CliRun;
+using fulcrum::test::runCli;
+using fulcrum::test::scratchFile;
+
+namespace {
+
+const std::string kData = std::string(FULCRUM_TEST_DATA) + "/scenarios/";
+const std::string kScenarios = std::string(FULCRUM_SOURCE_DIR) + "/scenarios/";
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// signals.csv as columns by name.
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& n) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == n) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << n;
+    return 0;
+  }
+  double at(std::size_t row, const std::string& n) const { return rows.at(row).at(col(n)); }
+};
+
+Csv readCsv(const std::string& path) {
+  Csv c;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream h(line);
+  for (std::string item; std::getline(h, item, ',');) c.names.push_back(item);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream s(line);
+    for (std::string item; std::getline(s, item, ',');) r.push_back(std::stod(item));
+    EXPECT_EQ(r.size(), c.names.size()) << line;
+    c.rows.push_back(r);
+  }
+  return c;
+}
+
+CliRun runScenario(const std::string& file, const std::string& out, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args{"run", file, "--out", out, "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  CliRun r = runCli(args);
+  EXPECT_TRUE(r.exited && r.status == 0) << file << ": " << r.err;
+  return r;
+}
+
+}  // namespace
+
+// ---- loader errors: each bad fixture, the message it must give ---------------
+
+TEST(ScenarioErrors, BadFilesNameFileAndKey) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"bad_kind.yaml", "bad_kind.yaml: controller.balance.kind: expected '1dof' or '2dof', got '3dof' (line 11)"},
+      {"bad_unknown_key.yaml", "bad_unknown_key.yaml: physics.dtt: unknown key"},
+      {"bad_dt.yaml", "bad_dt.yaml: physics.dt: expected a number > 0, got -1"},
+      {"bad_grid.yaml", "bad_grid.yaml: contact.soles[0].grid[0]: expected an integer in 2..64, got 1"},
+      {"bad_angle.yaml", "bad_angle.yaml: initial.joints.hip: expected an angle (radians, or '<number> deg'), got 'abc'"},
+      {"bad_support_sole.yaml", "bad_support_sole.yaml: controller.balance.support[0].sole: unknown sole 'foot'"},
+      {"bad_transfer_function.yaml", "bad_transfer_function.yaml: controller.balance.CB: bad transfer function 'pi:1'"},
+      {"bad_syntax.yaml", "bad_syntax.yaml: invalid YAML"},
+      {"bad_missing_robot.yaml", "bad_missing_robot.yaml: robot: missing"},
+      {"bad_signal.yaml", "bad_signal.yaml: outputs.signals[1]: expected one of torque, zmp"},
+      {"bad_bool.yaml", "bad_bool.yaml: physics.implicit_servo_damping: expected true or false, got 'maybe'"},
+      {"bad_ground_key.yaml", "bad_ground_key.yaml: ground.frequncy_hz: unknown key"},
+      {"bad_push_force.yaml", "bad_push_force.yaml: pushes[0].force: expected a list of 3 numbers"},
+      {"bad_metrics_kind.yaml", "bad_metrics_kind.yaml: metrics.kind: expected 'auto', 'pendulum' or 'humanoid', got 'robot'"},
+  };
+  for (const auto& [file, expected] : cases) {
+    try {
+      fulcrum::scenario::loadScenario(kData + file);
+      ADD_FAILURE() << file << ": no error";
+    } catch (const fulcrum::sim::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << file << ": got '" << e.what() << "'";
+    }
+  }
+}
+
+// Errors found when the world is built (names resolved against the model).
+TEST(ScenarioErrors, ModelNamesAreCheckedWhenBuilding) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"bad_unknown_joint.yaml", "bad_unknown_joint.yaml: actuators.joints.knee: unknown joint 'knee'"},
+      {"bad_motion_velocity_joint.yaml", "bad_motion_velocity_joint.yaml: motion: "},
+  };
+  for (const auto& [file, expected] : cases) {
+    const fulcrum::scenario::ScenarioSpec spec = fulcrum::scenario::loadScenario(kData + file);
+    try {
+      fulcrum::scenario::Runner r(spec);
+      ADD_FAILURE() << file << ": no error";
+    } catch (const fulcrum::sim::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << file << ": got '" << e.what() << "'";
+    }
+  }
+}
+
+TEST(ScenarioErrors, CliPrintsOneLineAndExitsOne) {
+  const CliRun r = runCli({"run", kData + "bad_kind.yaml", "--out", scratchFile("bad")});
+  ASSERT_TRUE(r.exited);
+  EXPECT_EQ(r.status, 1);
+  ASSERT_EQ(r.errLines().size(), 1u) << r.err;
+  EXPECT_EQ(r.errLines()[0].rfind("fulcrum: error: bad_kind.yaml: controller.balance.kind: ", 0), 0u) << r.err;
+  const CliRun missing = runCli({"run", kData + "no_such.yaml"});
+  EXPECT_TRUE(missing.exited && missing.status == 1) << missing.err;
+  EXPECT_NE(missing.err.find("no_such.yaml: cannot open scenario: no such file"), std::string::npos) << missing.err;
+  const CliRun usage = runCli({"run"});
+  EXPECT_TRUE(usage.exited && usage.status == 2) << usage.err;
+  const CliRun negative = runCli({"run", kData + "pendulum_stand.yaml", "--duration", "-1"});
+  EXPECT_TRUE(negative.exited && negative.status == 2) << negative.err;
+}
+
+// ---- outputs, determinism, replay -----------------------------------------------
+
+TEST(ScenarioRun, WritesAllOutputsWithSaneSummary) {
+  const std::string out = scratchFile("moving2dof");
+  runScenario(kScenarios + "pendulum_moving_floor_2dof.yaml", out, {"--duration", "0.5"});
+  for (const char* f : {"run.flog", "signals.csv", "sticks.csv", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+
+  const nlohmann::json s = readJson(out + "/summary.json");
+  for (const char* k : {"fell", "duration_s", "steps", "state_hash", "wall_time_s", "torque_rms_error", "foot_lift_time_s",
+                        "zmp_max_offset_m", "metrics"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  EXPECT_TRUE(s["fell"].is_boolean());
+  EXPECT_DOUBLE_EQ(s["duration_s"].get<double>(), 0.5);
+  EXPECT_EQ(s["steps"].get<long>(), 2000);  // 0.5 s / 0.25 ms
+  EXPECT_EQ(s["controller_ticks"].get<long>(), 500);
+  EXPECT_TRUE(std::regex_match(s["state_hash"].get<std::string>(), std::regex("0x[0-9a-f]{16}")));
+  EXPECT_GT(s["wall_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(s["metrics_kind"], "pendulum");
+  EXPECT_GE(s["torque_rms_error"].get<double>(), 0.0);
+  EXPECT_GE(s["foot_lift_time_s"].get<double>(), 0.0);
+  EXPECT_LE(s["foot_lift_time_s"].get<double>(), 0.5);
+  // A ZMP is inside the sole: at most the half-diagonal of 0.10 x 0.05 m.
+  EXPECT_LE(s["zmp_max_offset_m"].get<double>(), std::hypot(0.05, 0.025) + 1e-9);
+  // Gains from poles a = 4, b = 8 with M = 2.8 kg and the CoG height of the URDF
+  // (0.24214285714 m above the sole centre; settling sinks both alike).
+  const double M = 2.8, g = 9.81, h = 0.24214285714285714;
+  EXPECT_NEAR(s["gains"]["k_py"].get<double>(), 12.0, 1e-12);
+  EXPECT_NEAR(s["gains"]["k_vx"].get<double>(), M * g + M * h * 32.0, 1e-9);
+
+  // signals.csv: one row per controller tick, the floor angle of the scenario.
+  const Csv c = readCsv(out + "/signals.csv");
+  ASSERT_EQ(c.rows.size(), 500u);
+  for (const char* n : {"t", "tau_d_y.sole", "tau_y.sole", "zmp_x.sole", "foot_pitch.sole", "floor_pitch", "L_y", "rG_x",
+                        "com_z", "base_z", "q.hip"})
+    c.col(n);
+  for (std::size_t i = 0; i < c.rows.size(); i += 37) {
+    const double t = c.at(i, "t");
+    EXPECT_NEAR(t, 0.001 * static_cast<double>(i), 1e-12);
+    EXPECT_NEAR(c.at(i, "floor_pitch"), 15.0 * M_PI / 180.0 * std::sin(2 * M_PI * t), 1e-12) << "t = " << t;
+  }
+  // sticks.csv: every 0.1 s, the three bodies (foot, upper) and the extra frames.
+  std::ifstream sticks(out + "/sticks.csv");
+  std::string header;
+  std::getline(sticks, header);
+  EXPECT_EQ(header, "t,kind,name,parent,x,y,z");
+  std::map<std::string, int> times;
+  for (std::string line; std::getline(sticks, line);) ++times[line.substr(0, line.find(','))];
+  EXPECT_EQ(times.size(), 5u);  // 0, 0.1, 0.2, 0.3, 0.4
+}
+
+TEST(ScenarioRun, SameScenarioTwiceGivesTheSameStateHash) {
+  const std::string a = scratchFile("twice_a"), b = scratchFile("twice_b");
+  runScenario(kScenarios + "pendulum_moving_floor_1dof.yaml", a, {"--duration", "0.4"});
+  runScenario(kScenarios + "pendulum_moving_floor_1dof.yaml", b, {"--duration", "0.4"});
+  const nlohmann::json sa = readJson(a + "/summary.json"), sb = readJson(b + "/summary.json");
+  EXPECT_EQ(sa["state_hash"], sb["state_hash"]);
+  EXPECT_EQ(sa["run_hash"], sb["run_hash"]);
+  EXPECT_EQ(fulcrum::test::readWhole(a + "/signals.csv"), fulcrum::test::readWhole(b + "/signals.csv"));
+  // The library gives the same bits as the CLI.
+  fulcrum::scenario::ScenarioSpec spec = fulcrum::scenario::loadScenario(kScenarios + "pendulum_moving_floor_1dof.yaml");
+  fulcrum::scenario::setDuration(spec, 0.4);
+  fulcrum::scenario::Runner r(spec);
+  for (long k = 0; k < r.plannedSteps(); ++k) r.step();
+  EXPECT_EQ(fulcrum::sim::hex64(r.world().stateHash()), sa["state_hash"].get<std::string>());
+}
+
+TEST(ScenarioRun, ReplayOfTheLogIsIdentical) {
+  const std::string out = scratchFile("replay");
+  runScenario(kScenarios + "pendulum_moving_floor_2dof.yaml", out, {"--duration", "0.3"});
+  const CliRun r = runCli({"replay", out + "/run.flog"});
+  EXPECT_TRUE(r.exited && r.status == 0) << r.out << r.err;
+  EXPECT_EQ(r.out.rfind("identical: 1200 steps", 0), 0u) << r.out;
+  // A push with a link offset is recorded and replayed too.
+  const std::string hover = scratchFile("replay_hover");
+  runScenario(kData + "pendulum_hover.yaml", hover, {"--duration", "0.05"});
+  const CliRun rh = runCli({"replay", hover + "/run.flog"});
+  EXPECT_TRUE(rh.exited && rh.status == 0) << rh.out << rh.err;
+  EXPECT_EQ(rh.out.rfind("identical: 200 steps", 0), 0u) << rh.out;
+}
+
+// ---- metrics with known answers -----------------------------------------------
+
+// Upright and symmetric under the balance controller: nothing moves.
+TEST(ScenarioMetrics, StandingStillHasNoLiftNoZmpOffsetNoTorqueError) {
+  const std::string out = scratchFile("stand");
+  runScenario(kData + "pendulum_stand.yaml", out);
+  const nlohmann::json s = readJson(out + "/summary.json");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_EQ(s["foot_lift_time_s"].get<double>(), 0.0);
+  EXPECT_LT(s["zmp_max_offset_m"].get<double>(), 1e-9);
+  EXPECT_LT(s["torque_rms_error"].get<double>(), 1e-9);
+  // Settled: the base (the foot, its frame on the sole) sunk by the static
+  // deflection M g / (4 k) = 2.8 * 9.81 / 8e4 of the four springs.
+  EXPECT_NEAR(s["metrics"]["min_base_height_m"].get<double>(), -2.8 * 9.81 / 8.0e4, 1e-7);
+}
+
+// Leaning forward on a position-held hip: at rest the ZMP is under the CoG.
+TEST(ScenarioMetrics, LeaningAtRestPutsTheZmpUnderTheCentreOfGravity) {
+  const std::string out = scratchFile("lean");
+  runScenario(kData + "pendulum_lean.yaml", out);
+  const nlohmann::json s = readJson(out + "/summary.json");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_EQ(s["foot_lift_time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(s["torque_rms_error"].is_null());  // no balance controller
+  const Csv c = readCsv(out + "/signals.csv");
+  const std::size_t last = c.rows.size() - 1;
+  // Upper link 2 kg, CoM 0.2 m above the hip, hip at 0.05 rad: x_G = 2 * 0.2 sin(0.05) / 2.8,
+  // plus the foot's own tilt under the load (k_e = 200 N m/rad): about 0.24 m x 1 mrad.
+  const double xg = 2.0 * 0.2 * std::sin(0.05) / 2.8;
+  EXPECT_NEAR(c.at(last, "zmp_x.sole"), xg, 5e-4);
+  EXPECT_NEAR(c.at(last, "zmp_x.sole"), c.at(last, "com_x"), 1e-6);  // statics: CoP under the CoG
+  // The foot tilts by tau / k_e with tau = M g x_G.
+  EXPECT_NEAR(c.at(last, "foot_pitch.sole"), 2.8 * 9.81 * c.at(last, "com_x") / 200.0, 5e-5);
+  EXPECT_GE(s["zmp_max_offset_m"].get<double>(), c.at(last, "zmp_x.sole") - 1e-12);
+}
+
+// Released in the air: the sole never touches, the CoG falls freely.
+TEST(ScenarioMetrics, FreeFallIsLiftedThroughoutAndFallsAirborne) {
+  const std::string out = scratchFile("drop");
+  runScenario(kData + "pendulum_drop.yaml", out);
+  const nlohmann::json s = readJson(out + "/summary.json");
+  EXPECT_NEAR(s["foot_lift_time_s"].get<double>(), 0.2, 1e-12);  // all 800 steps
+  EXPECT_EQ(s["zmp_max_offset_m"].get<double>(), 0.0);            // never loaded
+  EXPECT_TRUE(s["fell"].get<bool>());
+  EXPECT_EQ(s["fell_reason"], "airborne");  // metrics.fell.max_airborne_s = 0.1
+  EXPECT_NEAR(s["fell_time_s"].get<double>(), 0.10025, 1e-12);  // first step with more than 0.1 s in the air
+  // Semi-implicit Euler free fall: after n steps z = z0 - g dt^2 n (n + 1) / 2.
+  const Csv c = readCsv(out + "/signals.csv");
+  const double dt = 0.00025, g = 9.81;
+  for (std::size_t i : {std::size_t(0), std::size_t(50), std::size_t(100), std::size_t(199)}) {
+    const double n = 4.0 * static_cast<double>(i);
+    EXPECT_NEAR(c.at(i, "com_z") - c.at(0, "com_z"), -g * dt * dt * n * (n + 1) / 2, 1e-12) << "row " << i;
+  }
+}
+
+// A push with an offset in the link frame: the recorded wrench and the CoG.
+TEST(ScenarioMetrics, PushAtALinkOffsetActsAtThatPoint) {
+  const std::string out = scratchFile("hover");
+  runScenario(kData + "pendulum_hover.yaml", out);
+  const fulcrum::sim::LogReader log(out + "/run.flog");
+  // First step: the upper link's CoM is at (0, 0, 0.5 + 0.12 + 0.2) in the world;
+  // a force (1, 0, 27.468) there has the moment p x f = (0, 0.82, 0) about the origin.
+  const int ty = log.layout().index("ext.upper.ty"), fx = log.layout().index("ext.upper.fx"),
+            fz = log.layout().index("ext.upper.fz"), tx = log.layout().index("ext.upper.tx");
+  ASSERT_GE(ty, 0);
+  EXPECT_NEAR(log.f64(0, ty), 0.82, 1e-12);
+  EXPECT_NEAR(log.f64(0, tx), 0.0, 1e-12);
+  EXPECT_EQ(log.f64(0, fx), 1.0);
+  EXPECT_EQ(log.f64(0, fz), 27.468);
+  // M g up: the CoG keeps its height; 1 N forward: x_G = (1 / 2.8) t^2 / 2 (semi-implicit Euler steps).
+  const Csv c = readCsv(out + "/signals.csv");
+  const std::size_t last = c.rows.size() - 1;
+  // (to the integrator's error: the push also turns the robot)
+  EXPECT_NEAR(c.at(last, "com_z"), c.at(0, "com_z"), 1e-6);
+  const double n = 4.0 * static_cast<double>(last), dt = 0.00025;
+  EXPECT_NEAR(c.at(last, "com_x"), (1.0 / 2.8) * dt * dt * n * (n + 1) / 2, 1e-9);
+}
