@@ -28,13 +28,20 @@ void figures(const std::string& dir, bool quiet) {
     std::cerr << "fulcrum: note: no figures: " << script << " is missing\n";
     return;
   }
-  if (std::system("python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+  // The first python3 that has matplotlib: the one on PATH, else Debian's.
+  std::string python;
+  for (const char* p : {"python3", "/usr/bin/python3"})
+    if (std::system((std::string(p) + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) == 0) {
+      python = p;
+      break;
+    }
+  if (python.empty()) {
     std::cerr << "fulcrum: note: no figures: python3 with matplotlib is not installed (Debian: apt-get install "
                  "python3-matplotlib); draw them later with: python3 "
               << script << " " << dir << "\n";
     return;
   }
-  const std::string cmd = "python3 " + quoted(script) + " " + quoted(dir) + (quiet ? " --quiet" : "");
+  const std::string cmd = python + " " + quoted(script) + " " + quoted(dir) + (quiet ? " --quiet" : "");
   std::cout.flush();
   if (std::system(cmd.c_str()) != 0) std::cerr << "fulcrum: note: the figure script failed (" << cmd << ")\n";
 }

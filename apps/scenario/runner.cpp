@@ -514,7 +514,8 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
                     shortest(p.x()) + "," + shortest(p.y()) + "," + shortest(p.z()) + "\n";
         }
         for (const Frame& f : m.frames) {
-          if (f.body < 0 || f.kind != Frame::Kind::Extra) continue;
+          // Welded links and extra frames (sensor frames, tips), not the bodies themselves.
+          if (f.body < 0 || f.name == m.body_names[f.body]) continue;
           const Vec3 p = d.oMi[f.body].actPoint(f.placement.p);
           sticks += ts + ",frame," + f.name + "," + m.body_names[f.body] + "," + shortest(p.x()) + "," + shortest(p.y()) + "," +
                     shortest(p.z()) + "\n";
@@ -677,6 +678,7 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   s["error"] = res.error.empty() ? nullptr : nlohmann::ordered_json(res.error);
   const bool pend = r.metricsKind() == MetricsKind::Pendulum;
   s["metrics_kind"] = pend ? "pendulum" : "humanoid";
+  s["view"] = spec.outputs.view;
   if (pend) {
     for (const char* k : {"torque_rms_error", "foot_lift_time_s", "zmp_max_offset_m"}) s[k] = metrics[k];
   } else {
