@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "alloc_counter.h"
 #include "cli_run.h"
 #include "engine/sim/log.h"
 #include "scenario/scenario.h"
@@ -291,4 +292,46 @@ TEST(ScenarioMetrics, PushAtALinkOffsetActsAtThatPoint) {
   EXPECT_NEAR(c.at(last, "com_z"), c.at(0, "com_z"), 1e-6);
   const double n = 4.0 * static_cast<double>(last), dt = 0.00025;
   EXPECT_NEAR(c.at(last, "com_x"), (1.0 / 2.8) * dt * dt * n * (n + 1) / 2, 1e-9);
+}
+
+// ---- the humanoid, and no heap allocation while stepping --------------------------
+
+TEST(ScenarioRun, HumanoidStandsWithArmsMotionAndPush) {
+  const std::string out = scratchFile("humanoid");
+  const CliRun r = runCli({"run", kData + "humanoid_stand.yaml", "--out", out, "--duration", "0.5"});
+  ASSERT_TRUE(r.exited && r.status == 0) << r.err;
+  EXPECT_EQ(r.err, "");  // stderr is not a terminal: no progress bar
+  EXPECT_NE(r.out.find("scenario humanoid_stand: did not fall"), std::string::npos) << r.out;
+  const nlohmann::json s = readJson(out + "/summary.json");
+  EXPECT_EQ(s["metrics_kind"], "humanoid");
+  EXPECT_FALSE(s["fell"].get<bool>());
+  EXPECT_TRUE(s["com_inside_support"].get<bool>());
+  for (const char* k : {"com_max_offset_m", "min_base_height_m", "angular_momentum_rms"}) EXPECT_TRUE(s[k].is_number()) << k;
+  // The support polygon of two 0.10 x 0.06 m soles at y = +-0.045: the CoG stays near its centre.
+  EXPECT_LT(s["com_max_offset_m"].get<double>(), 0.02);
+  // The pelvis starts at its standing height (docs/robots.md) minus the settle deflection.
+  EXPECT_GT(s["min_base_height_m"].get<double>(), 0.25);
+  const Csv c = readCsv(out + "/signals.csv");
+  // The arms follow the keyframe: -20 deg at t = 0.6 s, minimum jerk from 0 (beyond 0.5 s: check the half-way point).
+  const std::size_t row = 300;  // t = 0.3 s, tau = 0.5: x = x1 (10/8 - 15/16 + 6/32) = x1 / 2
+  EXPECT_NEAR(c.at(row, "t"), 0.3, 1e-12);
+  EXPECT_NEAR(c.at(row, "q.l_shoulder_pitch"), -10.0 * M_PI / 180.0, 0.01);
+}
+
+TEST(ScenarioRun, SteppingDoesNotAllocate) {
+  const fulcrum::scenario::ScenarioSpec spec = fulcrum::scenario::loadScenario(kData + "humanoid_stand.yaml");
+  fulcrum::scenario::Runner r(spec);
+  for (int k = 0; k < 8; ++k) r.step();  // warm-up
+  fulcrum::test::alloc::count = 0;
+  fulcrum::test::alloc::counting = true;
+  for (int k = 0; k < 1200; ++k) r.step();  // through the push (0.2 s) and the motion
+  fulcrum::test::alloc::counting = false;
+  EXPECT_EQ(fulcrum::test::alloc::count.load(), 0);
+  EXPECT_NE(r.lastExternal().size(), 0u);
+  // The counter sees allocations in this binary.
+  fulcrum::test::alloc::counting = true;
+  std::vector<double>* probe = new std::vector<double>(3);
+  fulcrum::test::alloc::counting = false;
+  delete probe;
+  EXPECT_GT(fulcrum::test::alloc::count.load(), 0);
 }
