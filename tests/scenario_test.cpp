@@ -107,6 +107,7 @@ TEST(ScenarioErrors, ModelNamesAreCheckedWhenBuilding) {
   const std::vector<std::pair<std::string, std::string>> cases{
       {"bad_unknown_joint.yaml", "bad_unknown_joint.yaml: actuators.joints.knee: unknown joint 'knee'"},
       {"bad_motion_velocity_joint.yaml", "bad_motion_velocity_joint.yaml: motion: "},
+      {"bad_sensor_frame.yaml", "bad_sensor_frame.yaml: contact.soles[0].sensor_frame: unknown frame 'nope'"},
   };
   for (const auto& [file, expected] : cases) {
     const fulcrum::scenario::ScenarioSpec spec = fulcrum::scenario::loadScenario(kData + file);

@@ -536,7 +536,6 @@ ScenarioSpec parseScenarioText(const std::string& text, const std::string& sourc
     checkKeys(c, doc, "",
               {"name", "description", "robot", "physics", "ground", "contact", "actuators", "initial", "controller",
                "motion", "pushes", "outputs", "metrics"});
-    s.name = text.empty() ? "" : "";
     s.name = doc["name"] ? (doc["name"].IsScalar() ? doc["name"].Scalar() : "") : std::filesystem::path(source).stem().string();
     if (s.name.empty() || s.name.find('/') != std::string::npos || s.name == "." || s.name == "..")
       c.fail("name", "expected a non-empty name without '/'", doc["name"]);

@@ -112,6 +112,21 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   s.sim.rate.assign(s.sim.actuators.size(), 0.0);
   s.sim.changes.clear();
 
+  // Sole and sensor frames, reported with their YAML keys.
+  for (std::size_t k = 0; k < s.sim.soles.size(); ++k) {
+    const std::string w = "contact.soles[" + std::to_string(k) + "]";
+    const int f = model.frameIndex(s.sim.soles[k].frame);
+    if (f < 0) fail(s, w + ".frame", "unknown frame '" + s.sim.soles[k].frame + "' in model '" + model.name + "'");
+    if (model.frames[f].body < 0)
+      fail(s, w + ".frame", "frame '" + s.sim.soles[k].frame + "' is welded to the world (set robot.floating: true)");
+    const std::string& sf = s.sim.sensor_frames[k];
+    if (!sf.empty() && model.frameIndex(sf) < 0)
+      fail(s, w + ".sensor_frame", "unknown frame '" + sf + "' in model '" + model.name + "'");
+  }
+  for (std::size_t i = 0; i < s.pushes.size(); ++i)
+    if (model.frameIndex(s.pushes[i].link) < 0)
+      fail(s, "pushes[" + std::to_string(i) + "].link", "unknown link '" + s.pushes[i].link + "' in model '" + model.name + "'");
+
   // Initial configuration.
   for (const auto& [name, value] : s.q0)
     if (model.jointIndex(name) < 0)
@@ -139,7 +154,6 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     makeGround(s.sim.ground)->evaluate(0.0, X_WG, vg);
     double lowest = 1e300, kn = 0.0;
     for (const sim::SoleSpec& sp : s.sim.soles) {
-      if (model.frameIndex(sp.frame) < 0) fail(s, "contact.soles", "unknown frame '" + sp.frame + "' in model '" + model.name + "'");
       const Transform X = solePose(model, d, sp);
       for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 2; ++b) {
