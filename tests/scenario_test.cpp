@@ -336,3 +336,18 @@ TEST(ScenarioRun, SteppingDoesNotAllocate) {
   delete probe;
   EXPECT_GT(fulcrum::test::alloc::count.load(), 0);
 }
+
+// The whole chain (estimator, eq. 12, contact-torque loops, servo, contact) on a
+// slow moving floor: the paper's qualitative result (Figs. 10-11).
+TEST(ScenarioRun, SlowMovingFloorTwoDofRealisesTheTorqueOneDofLifts) {
+  const std::string a = scratchFile("slow1"), b = scratchFile("slow2");
+  runScenario(kData + "pendulum_floor_slow_1dof.yaml", a);
+  runScenario(kData + "pendulum_floor_slow_2dof.yaml", b);
+  const nlohmann::json s1 = readJson(a + "/summary.json"), s2 = readJson(b + "/summary.json");
+  EXPECT_FALSE(s1["fell"].get<bool>());
+  EXPECT_FALSE(s2["fell"].get<bool>());
+  EXPECT_LT(s2["torque_rms_error"].get<double>(), 0.3 * s1["torque_rms_error"].get<double>());
+  EXPECT_EQ(s2["foot_lift_time_s"].get<double>(), 0.0);
+  EXPECT_GT(s1["foot_lift_time_s"].get<double>(), 0.0);
+  EXPECT_LT(s2["zmp_max_offset_m"].get<double>(), s1["zmp_max_offset_m"].get<double>());
+}
