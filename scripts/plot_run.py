@@ -93,7 +93,7 @@ def plot_sticks(frames, out, fmt, view, title, written, max_pictures=12):
         if xs:
             width = max(width, max(xs) - min(xs))
     step = max(width * 1.6, 0.15)
-    zmin = min([p[2][2] for t in times for p in frames[t]["body"]] + [0.0])
+    zmax = max([p[2][2] for t in times for p in frames[t]["body"] + frames[t]["frame"]] + [0.0])
     fig, ax = plt.subplots(figsize=(min(2 + 1.2 * n, 24), 4))
     for i, t in enumerate(times):
         fr = frames[t]
@@ -118,8 +118,9 @@ def plot_sticks(frames, out, fmt, view, title, written, max_pictures=12):
             d = (a[hi] - o[hi], a[2] - o[2])
             s = step * 0.45
             ax.plot([o[hi] + dx - s * d[0], o[hi] + dx + s * d[0]], [o[2] - s * d[1], o[2] + s * d[1]], "-", color="0.4", lw=1)
-        ax.text(dx, zmin - 0.05 * max(width, 0.1) - 0.03, f"{t:g} s", ha="center", va="top", fontsize=8)
+        ax.text(dx, zmax + 0.02, f"{t:g} s", ha="center", va="bottom", fontsize=8)
     ax.set_aspect("equal")
+    ax.set_ylim(top=zmax + 0.08)
     ax.set_xlabel(("x" if view == "side" else "y") + " [m] (pictures spread out)")
     ax.set_ylabel("z [m]")
     ax.set_title(f"{title}: stick pictures ({view} view)")
