@@ -90,6 +90,7 @@ TEST(ScenarioErrors, BadFilesNameFileAndKey) {
       {"bad_bool.yaml", "bad_bool.yaml: physics.implicit_servo_damping: expected true or false, got 'maybe'"},
       {"bad_ground_key.yaml", "bad_ground_key.yaml: ground.frequncy_hz: unknown key"},
       {"bad_push_force.yaml", "bad_push_force.yaml: pushes[0].force: expected a list of 3 numbers"},
+      {"bad_duplicate_key.yaml", "bad_duplicate_key.yaml: physics: key given twice (line 3)"},
       {"bad_metrics_kind.yaml", "bad_metrics_kind.yaml: metrics.kind: expected 'auto', 'pendulum' or 'humanoid', got 'robot'"},
   };
   for (const auto& [file, expected] : cases) {
@@ -100,6 +101,34 @@ TEST(ScenarioErrors, BadFilesNameFileAndKey) {
       EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << file << ": got '" << e.what() << "'";
     }
   }
+}
+
+// Defaults and units as docs/scenarios.md gives them.
+TEST(ScenarioParse, DefaultsAndAngleUnits) {
+  const fulcrum::scenario::ScenarioSpec s = fulcrum::scenario::parseScenarioText(
+      "robot: {urdf: r.urdf}\n"
+      "physics: {dt: 0.0005, control_rate_hz: 500}\n"
+      "initial: {joints: {a: 0.25, b: \"90 deg\", c: \"-45deg\"}}\n"
+      "motion: {keyframes: [{t: 1, joints: {a: \"180 deg\"}}]}\n",
+      "t.yaml", "/some/dir");
+  EXPECT_EQ(s.name, "t");
+  EXPECT_EQ(s.sim.model_path, "/some/dir/r.urdf");
+  EXPECT_TRUE(s.sim.floating);
+  EXPECT_EQ(s.sim.config.control_every, 4);  // 1 / (500 Hz x 0.5 ms)
+  EXPECT_DOUBLE_EQ(s.sim.duration, 5.0);
+  EXPECT_EQ(s.sim.steps, 10000);
+  ASSERT_EQ(s.q0.size(), 3u);
+  EXPECT_EQ(s.q0[0].second, 0.25);
+  EXPECT_DOUBLE_EQ(s.q0[1].second, M_PI / 2);
+  EXPECT_DOUBLE_EQ(s.q0[2].second, -M_PI / 4);
+  ASSERT_TRUE(s.motion.has_value());
+  EXPECT_DOUBLE_EQ(s.motion->keyframes[0].angles[0].angle, M_PI);
+  EXPECT_EQ(s.motion->interpolation, fulcrum::control::Interpolation::MinimumJerk);
+  EXPECT_FALSE(s.balance.has_value());
+  EXPECT_EQ(s.sim.ground.kind, fulcrum::sim::ScenarioGround::Kind::Static);
+  EXPECT_EQ(s.outputs.signals.size(), 7u);
+  EXPECT_EQ(s.fell.com_height_fraction, 0.5);
+  EXPECT_EQ(s.fell.max_airborne_s, 0.2);
 }
 
 // Errors found when the world is built (names resolved against the model).
