@@ -73,6 +73,12 @@ fulcrum_add_test(test_sim_log sim_log_test.cpp LIBS fulcrum::sim_io nlohmann_jso
 add_dependencies(test_sim_log fulcrum)
 target_compile_definitions(test_sim_log PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 
+# YAML scenarios and `fulcrum run` (docs/scenarios.md); tests are named
+# scenario.* so that `ctest -R scenario` selects them.
+fulcrum_add_test(test_scenario scenario_test.cpp LIBS fulcrum::scenario nlohmann_json::nlohmann_json PREFIX "scenario.")
+add_dependencies(test_scenario fulcrum)
+target_compile_definitions(test_scenario PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
 # `fulcrum bode` (docs/control.md).
 fulcrum_add_test(test_bode_cli bode_cli_test.cpp LIBS fulcrum::control PREFIX "test_bode_cli.")
 add_dependencies(test_bode_cli fulcrum)
@@ -94,9 +100,3 @@ fulcrum_add_test(test_trajectory trajectory_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
 add_dependencies(test_humanoid_model fulcrum)
 target_compile_definitions(test_humanoid_model PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
-
-# YAML scenarios and `fulcrum run` (docs/scenarios.md); tests are named
-# scenario.* so that `ctest -R scenario` selects them.
-fulcrum_add_test(test_scenario scenario_test.cpp LIBS fulcrum::scenario nlohmann_json::nlohmann_json PREFIX "scenario.")
-add_dependencies(test_scenario fulcrum)
-target_compile_definitions(test_scenario PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

@@ -189,12 +189,6 @@ TEST(ScenarioRun, WritesAllOutputsWithSaneSummary) {
   EXPECT_LE(s["foot_lift_time_s"].get<double>(), 0.5);
   // A ZMP is inside the sole: at most the half-diagonal of 0.10 x 0.05 m.
   EXPECT_LE(s["zmp_max_offset_m"].get<double>(), std::hypot(0.05, 0.025) + 1e-9);
-  // Gains from poles a = 4, b = 8 with M = 2.8 kg and the CoG height of the URDF
-  // (0.24214285714 m above the sole centre; settling sinks both alike).
-  const double M = 2.8, g = 9.81, h = 0.24214285714285714;
-  EXPECT_NEAR(s["gains"]["k_py"].get<double>(), 12.0, 1e-12);
-  EXPECT_NEAR(s["gains"]["k_vx"].get<double>(), M * g + M * h * 32.0, 1e-9);
-
   // signals.csv: one row per controller tick, the floor angle of the scenario.
   const Csv c = readCsv(out + "/signals.csv");
   ASSERT_EQ(c.rows.size(), 500u);
@@ -260,6 +254,12 @@ TEST(ScenarioMetrics, StandingStillHasNoLiftNoZmpOffsetNoTorqueError) {
   // Settled: the base (the foot, its frame on the sole) sunk by the static
   // deflection M g / (4 k) = 2.8 * 9.81 / 8e4 of the four springs.
   EXPECT_NEAR(s["metrics"]["min_base_height_m"].get<double>(), -2.8 * 9.81 / 8.0e4, 1e-7);
+  // Gains from poles a = 4, b = 8 (eq. 12 linearised, docs/control.md) with M = 2.8 kg and
+  // the CoG 0.24214285714 m above the sole centre (the URDF's numbers; settling sinks both alike).
+  const double M = 2.8, g = 9.81, h = 0.24214285714285714;
+  EXPECT_NEAR(s["gains"]["k_py"].get<double>(), 12.0, 1e-12);
+  EXPECT_NEAR(s["gains"]["k_vx"].get<double>(), M * g + M * h * 32.0, 1e-9);
+  EXPECT_NEAR(s["gains"]["k_vy"].get<double>(), -(M * g + M * h * 32.0), 1e-9);
 }
 
 // Leaning forward on a position-held hip: at rest the ZMP is under the CoG.

@@ -1,6 +1,7 @@
-# Test fixture: the paper pendulum released 0.5 m above the floor: it falls
-# freely for the whole (short) run, the sole never touches.
-robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+# Test fixture: the paper pendulum (the frozen 2.8 kg copy,
+# pendulum_2p8kg.urdf) released 0.5 m above the floor: it falls freely for the
+# whole (short) run, the sole never touches.
+robot: {urdf: pendulum_2p8kg.urdf}
 physics: {dt: 0.00025, control_every: 4, duration: 0.2}
 contact:
   soles:

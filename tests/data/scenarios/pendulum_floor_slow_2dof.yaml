@@ -1,10 +1,11 @@
-# Test fixture: scenarios/pendulum_moving_floor_2dof.yaml with the floor at 0.25 Hz
+# Test fixture (on the frozen 2.8 kg pendulum, pendulum_2p8kg.urdf):
+# scenarios/pendulum_moving_floor_2dof.yaml with the floor at 0.25 Hz
 # (+-15 deg) and the 2dof contact-torque controller: slow enough for both
 # controllers to keep the pendulum up, fast enough to tell them apart.
 name: pendulum_floor_slow_2dof
 
 robot:
-  urdf: ../../../robots/models/paper_pendulum.urdf
+  urdf: pendulum_2p8kg.urdf
   floating: true
 
 physics:

@@ -1,8 +1,9 @@
-# Test fixture: the paper pendulum 0.5 m above the floor, held up by a push of
-# exactly M g = 2.8 kg x 9.81 m/s^2 on the upper link's centre of mass (offset
-# in the link frame) plus 1 N forward: no net vertical force, so the centre of
-# gravity keeps its height.
-robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+# Test fixture: the paper pendulum (the frozen 2.8 kg copy,
+# pendulum_2p8kg.urdf) 0.5 m above the floor, held up by a push of exactly M g
+# = 2.8 kg x 9.81 m/s^2 on the upper link's centre of mass (offset in the link
+# frame) plus 1 N forward: no net vertical force, so the centre of gravity
+# keeps its height.
+robot: {urdf: pendulum_2p8kg.urdf}
 physics: {dt: 0.00025, control_every: 4, duration: 0.2}
 contact:
   soles:

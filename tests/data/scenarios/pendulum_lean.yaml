@@ -1,7 +1,8 @@
-# Test fixture: the paper pendulum on a static floor, no balance controller, the
-# hip servo in position mode holding 0.05 rad: it comes to rest leaning
-# forward, the ZMP under the centre of gravity.
-robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+# Test fixture: the paper pendulum (the frozen 2.8 kg copy,
+# pendulum_2p8kg.urdf) on a static floor, no balance controller, the hip servo
+# in position mode holding 0.05 rad: it comes to rest leaning forward, the ZMP
+# under the centre of gravity.
+robot: {urdf: pendulum_2p8kg.urdf}
 physics: {dt: 0.00025, control_rate_hz: 1000, duration: 3.0}
 contact:
   soles:

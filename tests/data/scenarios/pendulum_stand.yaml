@@ -1,6 +1,7 @@
-# Test fixture: the paper pendulum upright on a static floor under the balance
-# controller (2DOF). Symmetric: nothing should move, the ZMP stays at the sole centre.
-robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+# Test fixture: the paper pendulum (the frozen 2.8 kg copy, pendulum_2p8kg.urdf)
+# upright on a static floor under the balance controller (2DOF). Symmetric:
+# nothing should move, the ZMP stays at the sole centre.
+robot: {urdf: pendulum_2p8kg.urdf}
 physics: {dt: 0.00025, control_every: 4, duration: 0.5}
 contact:
   soles:
