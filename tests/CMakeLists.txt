@@ -73,6 +73,12 @@ fulcrum_add_test(test_sim_log sim_log_test.cpp LIBS fulcrum::sim_io nlohmann_jso
 add_dependencies(test_sim_log fulcrum)
 target_compile_definitions(test_sim_log PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 
+# YAML scenarios and `fulcrum run` (docs/scenarios.md); tests are named
+# scenario.* so that `ctest -R scenario` selects them.
+fulcrum_add_test(test_scenario scenario_test.cpp LIBS fulcrum::scenario nlohmann_json::nlohmann_json PREFIX "scenario.")
+add_dependencies(test_scenario fulcrum)
+target_compile_definitions(test_scenario PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
 # `fulcrum bode` (docs/control.md).
 fulcrum_add_test(test_bode_cli bode_cli_test.cpp LIBS fulcrum::control PREFIX "test_bode_cli.")
 add_dependencies(test_bode_cli fulcrum)
