@@ -102,3 +102,8 @@ add_dependencies(test_humanoid_model fulcrum)
 target_compile_definitions(test_humanoid_model PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 fulcrum_add_test(test_balance_pendulum balance_pendulum_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_balance_humanoid balance_humanoid_test.cpp LIBS fulcrum::control)
+
+# The paper's experiments from scenarios/ through `fulcrum run` (docs/paper-reproduction.md).
+fulcrum_add_test(test_paper_scenarios paper_scenarios_test.cpp LIBS nlohmann_json::nlohmann_json PREFIX "scenario.paper.")
+add_dependencies(test_paper_scenarios fulcrum)
+target_compile_definitions(test_paper_scenarios PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

@@ -495,9 +495,12 @@ void parseOutputs(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
 
 void parseMetrics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   const std::string key = "metrics";
-  checkKeys(c, n, key, {"kind", "fell"});
+  checkKeys(c, n, key, {"kind", "fell", "max_lean_deg"});
   const std::string kind = choice(c, n, "kind", key, "auto", {"auto", "pendulum", "humanoid"});
   s.metrics = kind == "pendulum" ? MetricsKind::Pendulum : kind == "humanoid" ? MetricsKind::Humanoid : MetricsKind::Auto;
+  s.max_lean_deg = nonNegative(c, n, "max_lean_deg", key, s.max_lean_deg);
+  if (s.max_lean_deg >= 90.0)
+    c.fail("metrics.max_lean_deg", "expected an angle below 90 deg, got " + sim::shortest(s.max_lean_deg), n["max_lean_deg"]);
   if (const YAML::Node f = n["fell"]) {
     checkKeys(c, f, "metrics.fell", {"com_height_fraction", "max_airborne_s"});
     s.fell.com_height_fraction = nonNegative(c, f, "com_height_fraction", "metrics.fell", s.fell.com_height_fraction);

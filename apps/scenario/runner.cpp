@@ -506,8 +506,12 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   long err_n = 0;
   long lift_steps = 0;
   double zmp_max = 0.0, com_max = 0.0, min_base = 1e300, L2 = 0.0, airborne = 0.0;
-  long ticks = 0;
+  long ticks = 0, window_ticks = 0;
   bool inside_all = true, fell = false;
+  // The metrics window: open until the CoG leans more than metrics.max_lean_deg
+  // from the vertical over the support point (never closes when that is 0).
+  bool window = true;
+  double window_end = -1.0;
   std::string fell_reason;
   double fell_time = -1.0;
 
@@ -520,6 +524,11 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
     std::string row;
     if (tick) {
       kinematics(w.state().q, w.state().v);
+      const double lean_deg = std::atan2(std::hypot(kin.rG.x(), kin.rG.y()), kin.rG.z()) * 180.0 / M_PI;
+      if (window && spec.max_lean_deg > 0.0 && lean_deg > spec.max_lean_deg) {
+        window = false;
+        window_end = t;
+      }
       if (sticks_every > 0 && k % sticks_every == 0) {
         const std::string ts = shortest(t);
         for (int b = 0; b < m.nb; ++b) {
@@ -575,7 +584,7 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
       if (wr[s].points_in_contact < npts || wr[s].status != sim::FootContact::Touching) lifted = true;
       if (wr[s].points_in_contact > 0) all_off = false;
     }
-    if (lifted) ++lift_steps;
+    if (lifted && window) ++lift_steps;
     airborne = all_off ? airborne + dt : 0.0;
     if (!fell && airborne > spec.fell.max_airborne_s + 0.5 * dt) {
       fell = true;
@@ -591,7 +600,7 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
         const control::BalanceSnapshot& snap = bal->last();
         for (std::size_t f = 0; f < support.size(); ++f) {
           for (int ax = 0; ax < 2; ++ax) {
-            if (!axis_on[f][ax]) continue;
+            if (!axis_on[f][ax] || !window) continue;
             const double e = snap.foot_tau_measured[f][ax] - snap.foot_tau_desired[f][ax];
             err2 += e * e;
             des2 += snap.foot_tau_desired[f][ax] * snap.foot_tau_desired[f][ax];
@@ -606,7 +615,7 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
         }
       }
       for (int s : support)
-        if (sens.ft[s].valid_zmp) zmp_max = std::max(zmp_max, std::hypot(sens.ft[s].zmp_sole.x(), sens.ft[s].zmp_sole.y()));
+        if (window && sens.ft[s].valid_zmp) zmp_max = std::max(zmp_max, std::hypot(sens.ft[s].zmp_sole.x(), sens.ft[s].zmp_sole.y()));
       if (g_zmp)
         for (std::size_t s = 0; s < soles.size(); ++s) {
           const sim::ForceTorqueReading& ft = sens.ft[s];
@@ -649,10 +658,13 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
       row += '\n';
       csv += row;
 
-      com_max = std::max(com_max, kin.com_offset);
-      inside_all = inside_all && kin.inside;
-      min_base = std::min(min_base, base_z);
-      L2 += kin.L.squaredNorm();
+      if (window) {
+        ++window_ticks;
+        com_max = std::max(com_max, kin.com_offset);
+        inside_all = inside_all && kin.inside;
+        min_base = std::min(min_base, base_z);
+        L2 += kin.L.squaredNorm();
+      }
       if (!fell && kin.com.z() - support0.z() < spec.fell.com_height_fraction * com_h0) {
         fell = true;
         fell_reason = "com_height";
@@ -673,8 +685,10 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   metrics["zmp_max_offset_m"] = zmp_max;
   metrics["com_max_offset_m"] = com_max;
   metrics["com_inside_support"] = inside_all;
-  metrics["min_base_height_m"] = numOrNull(min_base, ticks > 0);
-  metrics["angular_momentum_rms"] = numOrNull(std::sqrt(L2 / std::max(1L, ticks)), ticks > 0);
+  metrics["min_base_height_m"] = numOrNull(min_base, window_ticks > 0);
+  metrics["angular_momentum_rms"] = numOrNull(std::sqrt(L2 / std::max(1L, window_ticks)), window_ticks > 0);
+  // Where the metrics stop (metrics.max_lean_deg): null when they cover the whole run.
+  metrics["window_end_s"] = window_end >= 0.0 ? nlohmann::ordered_json(window_end) : nullptr;
 
   nlohmann::ordered_json& s = res.summary;
   s["scenario"] = spec.name;

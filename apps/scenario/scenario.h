@@ -93,6 +93,7 @@ struct ScenarioSpec {
   OutputSpec outputs;
   MetricsKind metrics = MetricsKind::Auto;
   FellSpec fell;
+  double max_lean_deg = 0.0;         // metrics stop once the CoG leans more than this [deg]; 0: never
   // Actuator defaults for joints not listed (actuators.default), if given.
   std::optional<sim::ActuatorSpec> default_actuator;
   std::vector<sim::ActuatorSpec> listed_actuators;
