@@ -17,6 +17,7 @@ add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
 option(FULCRUM_BUILD_TESTS "Build the test suite" ON)
 option(FULCRUM_BUILD_BENCH "Build the benchmarks" ON)
 option(FULCRUM_ORACLE_MUJOCO "Cross-check against MuJoCo in the tests when it is installed" ON)
+option(FULCRUM_PEERS "Build the peer-engine adapters, comparisons and benchmarks (bench/peers, docs/peers.md)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -30,6 +31,11 @@ add_subdirectory(engine)
 add_subdirectory(robots)
 add_subdirectory(control)
 add_subdirectory(apps)
+
+# Peer engines (MuJoCo, DART, Bullet, Simbody, KDL, ODE), each optional.
+if(FULCRUM_PEERS)
+  add_subdirectory(bench/peers)
+endif()
 
 if(FULCRUM_BUILD_TESTS)
   enable_testing()

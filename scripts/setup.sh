@@ -12,6 +12,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   libmujoco-dev libqhull-dev
+  # Peer engines for bench/peers (docs/peers.md); each is optional at configure time.
+  libdart-dev libdart-utils-urdf-dev libbullet-dev libbullet-extras-dev
+  libsimbody-dev liborocos-kdl-dev libkdl-parser-dev libode-dev
 )
 
 missing=()

@@ -45,7 +45,7 @@ if(FULCRUM_ORACLE_MUJOCO)
       set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_ok}")
     endif()
     # Tests are named oracle.* so that `ctest -R oracle` selects them.
-    fulcrum_add_test(test_oracle_mujoco oracle_mujoco_test.cpp oracle/mujoco_adapter.cpp
+    fulcrum_add_test(test_oracle_mujoco oracle_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/peers/mujoco_adapter.cpp
                      LIBS mujoco::mujoco urdfdom::urdfdom_model PREFIX "oracle.")
   else()
     message(STATUS "MuJoCo not found: the MuJoCo oracle tests are not built")
@@ -83,3 +83,8 @@ fulcrum_add_test(test_sim_noise sim_noise_test.cpp PREFIX "test_sim_noise.")
 # Balance inputs from IMU + encoders (docs/control.md).
 fulcrum_add_test(test_momentum_estimator momentum_estimator_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_balance balance_test.cpp LIBS fulcrum::control)
+
+# Agreement with the peer engines (bench/peers, docs/peers.md); `ctest -R peers`.
+if(TARGET fulcrum_peers)
+  fulcrum_add_test(test_peers peers_test.cpp LIBS fulcrum::peers PREFIX "peers.")
+endif()

@@ -23,7 +23,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "oracle/mujoco_adapter.h"
+#include "bench/peers/mujoco_adapter.h"
 #include "test_util.h"
 
 namespace fulcrum::test {

@@ -1,4 +1,4 @@
-#include "oracle/mujoco_adapter.h"
+#include "bench/peers/mujoco_adapter.h"
 
 #include <atomic>
 #include <cmath>
