@@ -97,3 +97,13 @@ endif()
 
 message(STATUS "peers: ${FULCRUM_PEER_NAMES}")
 set(FULCRUM_PEER_NAMES "${FULCRUM_PEER_NAMES}" PARENT_SCOPE)
+
+add_subdirectory(${PROJECT_SOURCE_DIR}/bench/compare ${CMAKE_BINARY_DIR}/bench/compare)
+
+# fulcrum_bench_peers: every engine on the same robots and states (docs/performance.md).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(fulcrum_bench_peers ${PROJECT_SOURCE_DIR}/bench/bench_peers.cpp)
+  target_link_libraries(fulcrum_bench_peers PRIVATE fulcrum::peers benchmark::benchmark)
+  target_compile_definitions(fulcrum_bench_peers PRIVATE FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}")
+endif()

@@ -74,6 +74,10 @@ class DartPeer final : public Peer {
       if (!root_) throw std::runtime_error("dart: the root joint is not a FreeJoint");
       r0_ = static_cast<int>(root_->getIndexInSkeleton(0));
     }
+    canon_.assign(nv_, -1);  // canonical index of each DART dof
+    for (std::size_t j = 0; j < idx_.size(); ++j) canon_[idx_[j]] = (floating_ ? 6 : 0) + static_cast<int>(j);
+    if (floating_)
+      for (int k = 0; k < 6; ++k) canon_[r0_ + k] = k;
     pos_ = Eigen::VectorXd::Zero(nv_);
     vel_ = Eigen::VectorXd::Zero(nv_);
     buf_ = Eigen::VectorXd::Zero(nv_);
@@ -113,9 +117,17 @@ class DartPeer final : public Peer {
     fromDart(skel_->getForces(), tau, /*accel=*/false);
   }
   void massMatrix(MatX& M) override {
+    // M = P' M_dart P: reorder by name, rotate the base rows/columns (root -> world axes).
     const Eigen::MatrixXd& Md = skel_->getMassMatrix();
-    const MatX P = Pmat();  // dart dofs <- canonical
-    M.noalias() = P.transpose() * Md * P;
+    M.resize(nv_, nv_);
+    for (int i = 0; i < nv_; ++i)
+      for (int j = 0; j < nv_; ++j) M(canon_[i], canon_[j]) = Md(i, j);
+    if (floating_) {
+      for (int k = 0; k < 2; ++k) {
+        M.middleRows<3>(3 * k) = (R_ * M.middleRows<3>(3 * k)).eval();
+        M.middleCols<3>(3 * k) = (M.middleCols<3>(3 * k) * R_.transpose()).eval();
+      }
+    }
   }
   Vec3 com() override { return skel_->getCOM(); }
   Vec3 comVelocity() override { return skel_->getCOMLinearVelocity(); }
@@ -185,22 +197,11 @@ class DartPeer final : public Peer {
       x.segment<3>(3) = R_ * lin;
     }
   }
-  MatX Pmat() const {
-    MatX P = MatX::Zero(nv_, nv_);
-    const int b = floating_ ? 6 : 0;
-    for (std::size_t j = 0; j < idx_.size(); ++j) P(idx_[j], b + j) = 1.0;
-    if (floating_) {
-      P.block<3, 3>(r0_, 0) = R_.transpose();
-      P.block<3, 3>(r0_ + 3, 3) = R_.transpose();
-    }
-    return P;
-  }
-
   bool floating_;
   dart::dynamics::SkeletonPtr skel_;
   dart::dynamics::FreeJoint* root_ = nullptr;
   int r0_ = 0;
-  std::vector<int> idx_;
+  std::vector<int> idx_, canon_;
   Mat3 R_ = Mat3::Identity();
   Eigen::VectorXd pos_, vel_, buf_;
 };

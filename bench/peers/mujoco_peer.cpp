@@ -45,7 +45,13 @@ class MujocoPeer final : public Peer {
       fv_ = m->jnt_dofadr[id];
     }
     dense_.resize(static_cast<std::size_t>(nv_) * nv_);
-    Mmj_.resize(nv_, nv_);
+    canon_.assign(nv_, -1);  // canonical index of each MuJoCo dof
+    for (std::size_t j = 0; j < vadr_.size(); ++j) canon_[vadr_[j]] = (floating_ ? 6 : 0) + static_cast<int>(j);
+    if (floating_)
+      for (int k = 0; k < 3; ++k) {
+        canon_[fv_ + k] = 3 + k;  // linear (world) -> pdot
+        canon_[fv_ + 3 + k] = k;  // angular (root axes) -> w, rotated below
+      }
     mass_ = 0.0;
     for (int b = 0; b < m->nbody; ++b) mass_ += m->body_mass[b];
   }
@@ -92,12 +98,15 @@ class MujocoPeer final : public Peer {
     mj_comPos(mj_->m, d);
     mj_crb(mj_->m, d);
     mj_fullM(mj_->m, dense_.data(), d->qM);
+    // M = P' M_mj P: reorder by name, then rotate the base angular rows and
+    // columns (MuJoCo's are in root axes, canonical ones in world axes).
     M.resize(nv_, nv_);
-    // M = P^T M_mj P, with P a permutation plus the rotation R^T on the angular rows.
     for (int i = 0; i < nv_; ++i)
-      for (int j = 0; j < nv_; ++j) Mmj_(i, j) = dense_[static_cast<std::size_t>(i) * nv_ + j];
-    const MatX P = Pmat();
-    M.noalias() = P.transpose() * Mmj_ * P;
+      for (int j = 0; j < nv_; ++j) M(canon_[i], canon_[j]) = dense_[static_cast<std::size_t>(i) * nv_ + j];
+    if (floating_) {
+      M.topRows<3>() = (R_ * M.topRows<3>()).eval();
+      M.leftCols<3>() = (M.leftCols<3>() * R_.transpose()).eval();
+    }
   }
   Vec3 com() override {
     subtree();
@@ -163,24 +172,13 @@ class MujocoPeer final : public Peer {
       for (int k = 0; k < 3; ++k) x[3 + k] = in[fv_ + k];
     }
   }
-  MatX Pmat() const {  // rows: MuJoCo dofs, columns: canonical
-    MatX P = MatX::Zero(nv_, nv_);
-    const int b = floating_ ? 6 : 0;
-    for (std::size_t j = 0; j < vadr_.size(); ++j) P(vadr_[j], b + j) = 1.0;
-    if (floating_) {
-      P.block<3, 3>(fv_, 3) = Mat3::Identity();
-      P.block<3, 3>(fv_ + 3, 0) = R_.transpose();
-    }
-    return P;
-  }
-
   bool floating_;
   std::unique_ptr<oracle::MujocoModel> mj_;
   std::vector<int> qadr_, vadr_;
   int fq_ = -1, fv_ = -1;
   Mat3 R_ = Mat3::Identity();
   std::vector<mjtNum> dense_;
-  MatX Mmj_;
+  std::vector<int> canon_;
   double mass_ = 0.0;
 };
 

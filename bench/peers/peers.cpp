@@ -203,6 +203,7 @@ class FulcrumPeer final : public Peer {
 
   void setState(const CanonicalState& s) override {
     fulcrumFromCanonical(model_, s, q_, v_);
+    dirty_ = true;
     if (model_.floating) R_ = s.base_quat.normalized().toRotationMatrix();
   }
   // T = diag(R, R, 1): nu = T v, f_canonical = T f_fulcrum, nudot = T vdot + [0; R (w_B x v_B)].
@@ -248,8 +249,10 @@ class FulcrumPeer final : public Peer {
       world_ = std::make_unique<World>(model_, std::make_shared<StaticGround>(), std::vector<SoleSpec>{},
                                        std::vector<ActuatorSpec>{}, cfg);
       dt_ = dt;
+      dirty_ = true;
     }
-    world_->reset(q_, v_);
+    if (dirty_) world_->reset(q_, v_);  // a new state was set: start the World from it
+    dirty_ = false;
     world_->step();
     q_ = world_->state().q;
     v_ = world_->state().v;
@@ -272,6 +275,7 @@ class FulcrumPeer final : public Peer {
   Mat3 R_ = Mat3::Identity();
   std::unique_ptr<World> world_;
   double dt_ = WorldConfig{}.dt;
+  bool dirty_ = true;
 };
 
 }  // namespace

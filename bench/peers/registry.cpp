@@ -54,7 +54,8 @@ std::unique_ptr<Peer> makePeer(const std::string& engine, const PeerSpec& spec, 
 #endif
     if (error) *error = "engine '" + engine + "' is not compiled in";
   } catch (const std::exception& e) {
-    if (error) *error = engine + ": " + e.what();
+    const std::string what = e.what();
+    if (error) *error = what.rfind(engine + ":", 0) == 0 ? what : engine + ": " + what;
   }
   return nullptr;
 }

@@ -129,14 +129,15 @@ class SimbodyPeer final : public Peer {
       root.setQToFitTransform(state_, SimTK::Transform(SimTK::Rotation(sm(Q.toRotationMatrix()), true), sv(s.base_pos)));
       root.setUToFitVelocity(state_, SimTK::SpatialVec(sv(s.base_ang_vel), sv(s.base_lin_vel)));
     }
-    // The articulated-body quantities calcAcceleration needs are Dynamics-stage.
-    system_.realize(state_, SimTK::Stage::Dynamics);
+    system_.realize(state_, SimTK::Stage::Velocity);
     fresh_ = true;
   }
   void forwardDynamics(const VecX& tau, VecX& nudot) override {
     toU(tau, fmob_);
     if (floating_)
       for (int k = 0; k < 6; ++k) fmob_[root_u_ + k] = 0.0;
+    // The articulated-body inertias calcAcceleration uses are Dynamics-stage.
+    system_.realize(state_, SimTK::Stage::Dynamics);
     gravityForces();
     matter_.calcAccelerationIgnoringConstraints(state_, fmob_, fbody_, udot_, A_GB_);
     fromU(udot_, nudot);
