@@ -57,7 +57,7 @@ std::vector<Case> cases(bool shared) {
   else
     urdfs.push_back(testData("peers_toy.urdf"));
   for (const std::string& peer : peers::availablePeers()) {
-    if (peer == "fulcrum") continue;
+    if (peer == "fulcrum" || peer == "ode") continue;  // ode: a step-time peer only
     for (const std::string& u : urdfs)
       for (bool fl : {false, true}) {
         if (peer == "kdl" && fl) continue;  // KDL: fixed base only

@@ -95,6 +95,17 @@ else()
   message(STATUS "peers: KDL / kdl_parser not found (liborocos-kdl-dev libkdl-parser-dev)")
 endif()
 
+# ODE 0.16 (step time only).
+if(PkgConfig_FOUND)
+  pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+endif()
+if(ODE_FOUND)
+  fulcrum_add_peer(ode FULCRUM_PEER_ODE ode_peer.cpp)
+  target_link_libraries(fulcrum_peer_ode PRIVATE PkgConfig::ODE)
+else()
+  message(STATUS "peers: ODE not found (libode-dev)")
+endif()
+
 message(STATUS "peers: ${FULCRUM_PEER_NAMES}")
 set(FULCRUM_PEER_NAMES "${FULCRUM_PEER_NAMES}" PARENT_SCOPE)
 
