@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -28,6 +29,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/peers/generated_urdf.h"
 #include "bench/peers/peer.h"
 
 using namespace fulcrum;
@@ -70,48 +72,24 @@ std::unique_ptr<Case> makeCase(const std::string& urdf, const std::string& label
   return c;
 }
 
-// Chains and complete binary trees (heap order) of n bodies on a fixed base,
-// revolute joints with tilted frames and axes cycling through five
-// directions, non-trivial inertias; deterministic.
-std::string generatedUrdf(bool tree, int n) {
-  std::mt19937_64 rng(7 + 2 * n + (tree ? 1 : 0));
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  const char* axes[5] = {"1 0 0", "0 1 0", "0 0 1", "0.7071067811865476 0.7071067811865476 0",
-                         "0 0.4472135954999579 -0.8944271910380534"};
-  auto inertial = [&]() {
-    char b[512];
-    std::snprintf(b, sizeof b,
-                  "<inertial><origin xyz=\"%.6f %.6f %.6f\" rpy=\"%.4f %.4f %.4f\"/><mass value=\"%.4f\"/>"
-                  "<inertia ixx=\"%.6f\" ixy=\"0\" ixz=\"0\" iyy=\"%.6f\" iyz=\"0\" izz=\"%.6f\"/></inertial>",
-                  0.05 * U(rng), 0.05 * U(rng), 0.1 + 0.05 * U(rng), U(rng), U(rng), U(rng), 1.0 + 0.5 * U(rng),
-                  0.01 + 0.0025 * U(rng), 0.01 + 0.0025 * U(rng), 0.01 + 0.0025 * U(rng));
-    return std::string(b);
-  };
-  std::string s = "<?xml version=\"1.0\"?>\n<robot name=\"gen\">\n<link name=\"l0\">" + inertial() + "</link>\n";
-  for (int i = 1; i <= n; ++i) {
-    const int parent = tree ? i / 2 : i - 1;
-    char b[512];
-    std::snprintf(b, sizeof b,
-                  "<joint name=\"j%d\" type=\"revolute\"><parent link=\"l%d\"/><child link=\"l%d\"/>"
-                  "<origin xyz=\"%.4f %.4f %.4f\" rpy=\"%.4f %.4f %.4f\"/><axis xyz=\"%s\"/>"
-                  "<limit lower=\"-3\" upper=\"3\" effort=\"100\" velocity=\"10\"/></joint>\n",
-                  i, parent, i, 0.05 * U(rng), 0.05 * U(rng), 0.2 + 0.05 * U(rng), 0.3 * U(rng), 0.3 * U(rng),
-                  0.3 * U(rng), axes[i % 5]);
-    s += b;
-    s += "<link name=\"l" + std::to_string(i) + "\">" + inertial() + "</link>\n";
-  }
-  return s + "</robot>\n";
-}
-
 enum class Op { FD, ID, M, STEP };
 
+std::map<std::pair<Case*, std::string>, std::unique_ptr<peers::Peer>>& loadedPeers() {
+  static std::map<std::pair<Case*, std::string>, std::unique_ptr<peers::Peer>> m;
+  return m;
+}
+
 void run(benchmark::State& st, Case* c, std::string engine, Op op) {
+  // One loaded engine per (case, engine), kept across the runs Google
+  // Benchmark makes (loading a model is not what is timed).
+  std::unique_ptr<peers::Peer>& slot = loadedPeers()[{c, engine}];
   std::string err;
-  std::unique_ptr<peers::Peer> p = peers::makePeer(engine, peers::specFor(c->model, c->urdf), &err);
-  if (!p) {
+  if (!slot) slot = peers::makePeer(engine, peers::specFor(c->model, c->urdf), &err);
+  if (!slot) {
     st.SkipWithError(err.c_str());
     return;
   }
+  peers::Peer* p = slot.get();
   VecX out;
   MatX M;
   std::size_t i = 0;
@@ -164,7 +142,7 @@ int main(int argc, char** argv) {
     for (int n = 8; n <= 1024; n *= 2) {
       const std::string name = std::string(tree ? "tree" : "chain") + std::to_string(n);
       const fs::path p = gen / (name + ".urdf");
-      std::ofstream(p) << generatedUrdf(tree, n);
+      std::ofstream(p) << peers::generatedUrdf(tree, n);
       cases().push_back(makeCase(p.string(), name, false));
     }
 
@@ -178,6 +156,7 @@ int main(int argc, char** argv) {
       auto probe = peers::makePeer(e, peers::specFor(c->model, c->urdf), &err);
       if (!probe) continue;
       const unsigned caps = probe->capabilities();
+      loadedPeers()[{c, e}] = std::move(probe);
       auto reg = [&](const char* tag, Op op) {
         benchmark::RegisterBenchmark((std::string(tag) + "/" + e + "/" + c->label).c_str(), run, c, e, op);
       };

@@ -118,3 +118,8 @@ if(benchmark_FOUND)
   target_link_libraries(fulcrum_bench_peers PRIVATE fulcrum::peers benchmark::benchmark)
   target_compile_definitions(fulcrum_bench_peers PRIVATE FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}")
 endif()
+
+# fulcrum_trajectory: 1 s tumbling / swinging trajectories in every engine (docs/performance.md).
+add_executable(fulcrum_trajectory ${PROJECT_SOURCE_DIR}/bench/trajectory.cpp)
+target_link_libraries(fulcrum_trajectory PRIVATE fulcrum::peers CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(fulcrum_trajectory PRIVATE FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}")

@@ -57,7 +57,13 @@ class MujocoPeer final : public Peer {
   }
   std::string name() const override { return "mujoco"; }
   unsigned capabilities() const override { return kAll; }
-  std::string integrator() const override { return "semi-implicit Euler (mj_step, mjINT_EULER)"; }
+  std::string integrator() const override {
+    return mj_->m->opt.integrator == mjINT_RK4 ? "RK4 (mj_step, mjINT_RK4)" : "semi-implicit Euler (mj_step, mjINT_EULER)";
+  }
+  bool setRK4(bool on) override {
+    mj_->m->opt.integrator = on ? mjINT_RK4 : mjINT_EULER;
+    return true;
+  }
 
   void setState(const CanonicalState& s) override {
     mjData* d = mj_->d;

@@ -83,6 +83,9 @@ class Peer {
   virtual void step(double dt) = 0;
   virtual CanonicalState state() = 0;
   virtual std::string integrator() const = 0;  // what step() uses
+  // Switches step() to classical RK4 when the engine offers it (Fulcrum's
+  // World, MuJoCo's mjINT_RK4); returns false, changing nothing, otherwise.
+  virtual bool setRK4(bool on) { return !on; }
 
  protected:
   int nv_ = 0;

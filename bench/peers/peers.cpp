@@ -199,7 +199,14 @@ class FulcrumPeer final : public Peer {
   }
   std::string name() const override { return "fulcrum"; }
   unsigned capabilities() const override { return kAll; }
-  std::string integrator() const override { return "semi-implicit Euler (World::step)"; }
+  std::string integrator() const override {
+    return rk4_ ? "RK4 (World::step)" : "semi-implicit Euler (World::step)";
+  }
+  bool setRK4(bool on) override {
+    rk4_ = on;
+    dt_ = -1.0;  // rebuild the World with the new integrator at the next step
+    return true;
+  }
 
   void setState(const CanonicalState& s) override {
     fulcrumFromCanonical(model_, s, q_, v_);
@@ -245,7 +252,7 @@ class FulcrumPeer final : public Peer {
     if (dt != dt_) {
       WorldConfig cfg;
       cfg.dt = dt;
-      cfg.integrator = Integrator::SemiImplicitEuler;
+      cfg.integrator = rk4_ ? Integrator::RK4 : Integrator::SemiImplicitEuler;
       world_ = std::make_unique<World>(model_, std::make_shared<StaticGround>(), std::vector<SoleSpec>{},
                                        std::vector<ActuatorSpec>{}, cfg);
       dt_ = dt;
@@ -276,6 +283,7 @@ class FulcrumPeer final : public Peer {
   std::unique_ptr<World> world_;
   double dt_ = WorldConfig{}.dt;
   bool dirty_ = true;
+  bool rk4_ = false;
 };
 
 }  // namespace
