@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  loadedPeers().clear();  // before the engines' own statics (ODE's dCloseODE) go away
   std::error_code ec;
   fs::remove_all(gen, ec);
   return 0;

@@ -36,6 +36,7 @@ def fmt(ns):
 
 
 def table(med, ops, cases, engines, title):
+    engines = [e for e in engines if any(f"{op}/{e}/{c}" in med for op in ops for c in cases)]
     out = [f"### {title}", ""]
     head = "| case | " + " | ".join(f"{e} ns" for e in engines) + " | " + \
         " | ".join(f"{e}/fulcrum" for e in engines if e != "fulcrum") + " |"
@@ -72,9 +73,11 @@ def main():
         lst = scale if op == "SCALE_FD" else cases
         if c not in lst:
             lst.append(c)
-    if "fulcrum" in engines:
-        engines.remove("fulcrum")
-        engines.insert(0, "fulcrum")
+    order = ["fulcrum", "mujoco", "dart", "bullet", "simbody", "kdl", "ode"]
+    engines.sort(key=lambda e: order.index(e) if e in order else len(order))
+    robots = ["nao", "g1", "h1", "atlas", "icub"]
+    cases.sort(key=lambda c: (robots.index(c.split("_")[0]) if c.split("_")[0] in robots else 99, c))
+    scale.sort(key=lambda c: (c.rstrip("0123456789"), int(c[len(c.rstrip("0123456789")):] or 0)))
     print(f"Median {a.time} time per call over the repetitions; ratio = peer time / Fulcrum time "
           f"(> 1: Fulcrum is faster). {ctx.get('date', '')}\n")
     for op, title in OPS:
