@@ -73,7 +73,7 @@ def main():
         lst = scale if op == "SCALE_FD" else cases
         if c not in lst:
             lst.append(c)
-    order = ["fulcrum", "mujoco", "dart", "bullet", "simbody", "kdl", "ode"]
+    order = ["fulcrum", "mujoco", "mujoco-fused", "dart", "bullet", "simbody", "kdl", "ode"]
     engines.sort(key=lambda e: order.index(e) if e in order else len(order))
     robots = ["nao", "g1", "h1", "atlas", "icub"]
     cases.sort(key=lambda c: (robots.index(c.split("_")[0]) if c.split("_")[0] in robots else 99, c))

@@ -87,4 +87,7 @@ fulcrum_add_test(test_balance balance_test.cpp LIBS fulcrum::control)
 # Agreement with the peer engines (bench/peers, docs/peers.md); `ctest -R peers`.
 if(TARGET fulcrum_peers)
   fulcrum_add_test(test_peers peers_test.cpp LIBS fulcrum::peers PREFIX "peers.")
+  fulcrum_add_test(test_peers_compare peers_compare_test.cpp LIBS nlohmann_json::nlohmann_json PREFIX "peers.")
+  add_dependencies(test_peers_compare fulcrum_compare)
+  target_compile_definitions(test_peers_compare PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum_compare>")
 endif()

@@ -57,7 +57,9 @@ std::vector<Case> cases(bool shared) {
   else
     urdfs.push_back(testData("peers_toy.urdf"));
   for (const std::string& peer : peers::availablePeers()) {
-    if (peer == "fulcrum" || peer == "ode") continue;  // ode: a step-time peer only
+    // ode: a step-time peer only; mujoco-fused: MuJoCo's own inertia
+    // diagonalisation (~1e-8, docs/oracle.md), a speed variant.
+    if (peer == "fulcrum" || peer == "ode" || peer == "mujoco-fused") continue;
     for (const std::string& u : urdfs)
       for (bool fl : {false, true}) {
         if (peer == "kdl" && fl) continue;  // KDL: fixed base only
@@ -130,6 +132,22 @@ void runCase(const Case& c) {
       hp << peer->angularMomentum(), peer->linearMomentum();
       mx.add("Agv", peers::relDiff(h, hp));
     }
+  }
+  // Same integrator, same trajectory: on a fixed base, Fulcrum, MuJoCo, DART
+  // and Bullet all take v+ = v + dt a(q, v), q+ = q + dt v+ (Simbody's
+  // semi-explicit Euler is another scheme; floating bases differ in how the
+  // orientation is integrated). 100 steps of 1 ms from a seeded state.
+  if (!c.floating && (caps & peers::kStep) && (c.peer == "mujoco" || c.peer == "dart" || c.peer == "bullet")) {
+    const CanonicalState st = peers::randomState(fm, rng, 1.0);
+    ref->setState(st);
+    peer->setState(st);
+    for (int k = 0; k < 100; ++k) {
+      ref->step(1e-3);
+      peer->step(1e-3);
+    }
+    const CanonicalState a1 = ref->state(), b1 = peer->state();
+    mx.add("step_q", peers::relDiff(a1.qj, b1.qj));
+    mx.add("step_v", peers::relDiff(a1.vj, b1.vj));
   }
   std::string line = "[peers] " + c.peer + " " + c.robot + (c.floating ? " floating" : " fixed");
   for (const auto& [k, val] : mx.rel) {

@@ -77,7 +77,8 @@ std::string urdfForMujoco(const std::string& urdf_xml, const MujocoUrdfOptions& 
   const size_t gt = s.find('>', robot);
   if (gt == std::string::npos) throw std::runtime_error("unterminated <robot>");
   s.insert(gt + 1,
-           "\n  <mujoco><compiler fusestatic=\"false\" discardvisual=\"true\""
+           std::string("\n  <mujoco><compiler fusestatic=\"") + (options.fuse_static ? "true" : "false") +
+               "\" discardvisual=\"true\""
            " balanceinertia=\"false\" inertiafromgeom=\"false\"/></mujoco>\n");
   if (options.floating) {
     if (options.root_link.empty()) throw std::runtime_error("floating: root link name required");
@@ -95,10 +96,11 @@ std::string urdfForMujoco(const std::string& urdf_xml, const MujocoUrdfOptions& 
 // ---------------------------------------------------------------------------
 
 std::unique_ptr<MujocoModel> MujocoModel::loadUrdf(const std::string& urdf_path, bool floating,
-                                                   std::string* error) {
+                                                   std::string* error, bool fuse_static) {
   const std::string xml = readFile(urdf_path);
   MujocoUrdfOptions opt;
   opt.floating = floating;
+  opt.fuse_static = fuse_static;
   if (floating) {
     const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(xml);
     if (!u || !u->getRoot()) {

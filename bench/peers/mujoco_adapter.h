@@ -37,10 +37,13 @@ struct MujocoUrdfOptions {
   bool floating = false;
   std::string root_link;                    // needed when floating
   std::string free_joint_name = "oracle_free_joint";
+  // MuJoCo's default: weld bodies on fixed joints into their parent (fewer
+  // bodies, faster; link names and exact inertias are then lost). Off here.
+  bool fuse_static = false;
 };
 
 // Removes comments, <visual>, <collision> and any <mujoco> element, and adds
-//   <mujoco><compiler fusestatic="false" discardvisual="true"
+//   <mujoco><compiler fusestatic="false" discardvisual="true"   ("true" with fuse_static)
 //                     balanceinertia="false" inertiafromgeom="false"/></mujoco>
 // Throws std::runtime_error on malformed input (unterminated element).
 std::string urdfForMujoco(const std::string& urdf_xml, const MujocoUrdfOptions& options);
@@ -53,7 +56,7 @@ class MujocoModel {
   // Loads `urdf_path` through urdfForMujoco (written to a temporary file).
   // Returns nullptr and fills *error when MuJoCo refuses the model.
   static std::unique_ptr<MujocoModel> loadUrdf(const std::string& urdf_path, bool floating,
-                                               std::string* error);
+                                               std::string* error, bool fuse_static = false);
   ~MujocoModel();
   MujocoModel(const MujocoModel&) = delete;
   MujocoModel& operator=(const MujocoModel&) = delete;

@@ -1,6 +1,11 @@
 // MuJoCo 2.2.2 adapter. Loading, neutralising and the exact-inertia write-back
 // are mujoco_adapter.{h,cpp} (shared with the oracle test, docs/oracle.md).
 //
+// "mujoco-fused" is the same with MuJoCo's default fusestatic="true" (bodies
+// on fixed joints welded into their parent, as Fulcrum does) and MuJoCo's own
+// diagonalisation of the inertias (no exact write-back: ~1e-8 relative in M,
+// docs/oracle.md). It is there for speed: fewer bodies per pass.
+//
 // Conventions: free joint qpos = [p, quat wxyz] (as canonical), qvel = [pdot
 // (world), w_B (root axes)], qacc = d/dt qvel. With R the root orientation,
 // qvel = P nu where P maps [w; pdot] -> [pdot; R^T w]; since
@@ -18,12 +23,13 @@ namespace {
 
 class MujocoPeer final : public Peer {
  public:
-  explicit MujocoPeer(const PeerSpec& spec) : floating_(spec.floating) {
+  MujocoPeer(const PeerSpec& spec, bool fused) : floating_(spec.floating), fused_(fused) {
     std::string err;
-    mj_ = oracle::MujocoModel::loadUrdf(spec.urdf, spec.floating, &err);
+    mj_ = oracle::MujocoModel::loadUrdf(spec.urdf, spec.floating, &err, fused);
     if (!mj_) throw std::runtime_error(err);
     mj_->neutralize();
-    mj_->writeExactInertias(spec.urdf);
+    // The exact inertias are written per link; a fused body has no single link.
+    if (!fused) mj_->writeExactInertias(spec.urdf);
     mjModel* m = mj_->m;
     for (int k = 0; k < 3; ++k) m->opt.gravity[k] = spec.gravity[k];
     nv_ = m->nv;
@@ -55,7 +61,7 @@ class MujocoPeer final : public Peer {
     mass_ = 0.0;
     for (int b = 0; b < m->nbody; ++b) mass_ += m->body_mass[b];
   }
-  std::string name() const override { return "mujoco"; }
+  std::string name() const override { return fused_ ? "mujoco-fused" : "mujoco"; }
   unsigned capabilities() const override { return kAll; }
   std::string integrator() const override {
     return mj_->m->opt.integrator == mjINT_RK4 ? "RK4 (mj_step, mjINT_RK4)" : "semi-implicit Euler (mj_step, mjINT_EULER)";
@@ -178,7 +184,7 @@ class MujocoPeer final : public Peer {
       for (int k = 0; k < 3; ++k) x[3 + k] = in[fv_ + k];
     }
   }
-  bool floating_;
+  bool floating_, fused_;
   std::unique_ptr<oracle::MujocoModel> mj_;
   std::vector<int> qadr_, vadr_;
   int fq_ = -1, fv_ = -1;
@@ -190,6 +196,7 @@ class MujocoPeer final : public Peer {
 
 }  // namespace
 
-std::unique_ptr<Peer> makeMujocoPeer(const PeerSpec& spec) { return std::make_unique<MujocoPeer>(spec); }
+std::unique_ptr<Peer> makeMujocoPeer(const PeerSpec& spec) { return std::make_unique<MujocoPeer>(spec, false); }
+std::unique_ptr<Peer> makeMujocoFusedPeer(const PeerSpec& spec) { return std::make_unique<MujocoPeer>(spec, true); }
 
 }  // namespace fulcrum::peers

@@ -9,6 +9,7 @@
 namespace fulcrum::peers {
 std::unique_ptr<Peer> makeFulcrumPeer(const PeerSpec& spec);
 std::unique_ptr<Peer> makeMujocoPeer(const PeerSpec& spec);
+std::unique_ptr<Peer> makeMujocoFusedPeer(const PeerSpec& spec);
 std::unique_ptr<Peer> makeDartPeer(const PeerSpec& spec);
 std::unique_ptr<Peer> makeBulletPeer(const PeerSpec& spec);
 std::unique_ptr<Peer> makeSimbodyPeer(const PeerSpec& spec);

@@ -12,6 +12,7 @@ std::vector<std::string> availablePeers() {
   std::vector<std::string> out{"fulcrum"};
 #ifdef FULCRUM_PEER_MUJOCO
   out.push_back("mujoco");
+  out.push_back("mujoco-fused");
 #endif
 #ifdef FULCRUM_PEER_DART
   out.push_back("dart");
@@ -36,6 +37,7 @@ std::unique_ptr<Peer> makePeer(const std::string& engine, const PeerSpec& spec, 
     if (engine == "fulcrum") return makeFulcrumPeer(spec);
 #ifdef FULCRUM_PEER_MUJOCO
     if (engine == "mujoco") return makeMujocoPeer(spec);
+    if (engine == "mujoco-fused") return makeMujocoFusedPeer(spec);
 #endif
 #ifdef FULCRUM_PEER_DART
     if (engine == "dart") return makeDartPeer(spec);
