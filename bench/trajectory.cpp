@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
                 "distance = max |difference| of positions / velocities to Fulcrum RK4 at dt/10 (ref) and to\n"
                 "Fulcrum with the same kind of integrator (same)\n",
                 sc.name.c_str(), steps, dt);
-    std::printf("%-9s %-66s %9s %9s %9s %9s %9s %9s\n", "engine", "integrator", "E drift", "h drift", "q ref",
+    std::printf("%-12s %-66s %9s %9s %9s %9s %9s %9s\n", "engine", "integrator", "E drift", "h drift", "q ref",
                 "v ref", "q same", "v same");
     for (const std::string& e : peers::availablePeers()) {
       for (bool rk4 : {false, true}) {
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
           for (int k = 0; k < steps; ++k) p->step(dt);
           s1 = p->state();
         } catch (const std::exception& ex) {
-          std::printf("%-9s %-66s %s\n", e.c_str(), p->integrator().c_str(), ex.what());
+          std::printf("%-12s %-66s %s\n", e.c_str(), p->integrator().c_str(), ex.what());
           break;
         }
         const Measure m1 = measure(fm, fd, s1);
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
         const auto [dq, dv] = distance(s1, sref);
         if (e == "fulcrum") same[rk4] = s1;
         const auto [sq, svv] = distance(s1, same[rk4]);
-        std::printf("%-9s %-66s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e\n", e.c_str(), p->integrator().c_str(), dE, dh,
+        std::printf("%-12s %-66s %9.2e %9.2e %9.2e %9.2e %9.2e %9.2e\n", e.c_str(), p->integrator().c_str(), dE, dh,
                     dq, dv, sq, svv);
         J.push_back({{"scenario", sc.name}, {"engine", e}, {"integrator", p->integrator()}, {"dt", dt},
                      {"energy_drift", dE}, {"momentum_drift", sc.floating ? nlohmann::json(dh) : nlohmann::json()},
