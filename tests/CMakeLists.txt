@@ -45,7 +45,7 @@ if(FULCRUM_ORACLE_MUJOCO)
       set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_ok}")
     endif()
     # Tests are named oracle.* so that `ctest -R oracle` selects them.
-    fulcrum_add_test(test_oracle_mujoco oracle_mujoco_test.cpp oracle/mujoco_adapter.cpp
+    fulcrum_add_test(test_oracle_mujoco oracle_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/peers/mujoco_adapter.cpp
                      LIBS mujoco::mujoco urdfdom::urdfdom_model PREFIX "oracle.")
   else()
     message(STATUS "MuJoCo not found: the MuJoCo oracle tests are not built")
@@ -100,6 +100,8 @@ fulcrum_add_test(test_trajectory trajectory_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_humanoid_model humanoid_model_test.cpp LIBS urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
 add_dependencies(test_humanoid_model fulcrum)
 target_compile_definitions(test_humanoid_model PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# The balance loop in closed loop on the paper pendulum and the humanoid (docs/control.md).
 fulcrum_add_test(test_balance_pendulum balance_pendulum_test.cpp LIBS fulcrum::control)
 fulcrum_add_test(test_balance_humanoid balance_humanoid_test.cpp LIBS fulcrum::control)
 
@@ -107,3 +109,11 @@ fulcrum_add_test(test_balance_humanoid balance_humanoid_test.cpp LIBS fulcrum::c
 fulcrum_add_test(test_paper_scenarios paper_scenarios_test.cpp LIBS nlohmann_json::nlohmann_json PREFIX "scenario.paper.")
 add_dependencies(test_paper_scenarios fulcrum)
 target_compile_definitions(test_paper_scenarios PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# Agreement with the peer engines (bench/peers, docs/peers.md); `ctest -R peers`.
+if(TARGET fulcrum_peers)
+  fulcrum_add_test(test_peers peers_test.cpp LIBS fulcrum::peers PREFIX "peers.")
+  fulcrum_add_test(test_peers_compare peers_compare_test.cpp LIBS nlohmann_json::nlohmann_json PREFIX "peers.")
+  add_dependencies(test_peers_compare fulcrum_compare)
+  target_compile_definitions(test_peers_compare PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum_compare>")
+endif()
