@@ -52,7 +52,7 @@ controller:
     kind: 1dof
 
 outputs:
-  sticks_every: 0.1
+  sticks_every: 0.375       # 3/8 s: the pictures catch the floor at different phases
   view: side
 
 metrics:
