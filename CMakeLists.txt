@@ -19,6 +19,9 @@ option(FULCRUM_BUILD_BENCH "Build the benchmarks" ON)
 option(FULCRUM_ORACLE_MUJOCO "Cross-check against MuJoCo in the tests when it is installed" ON)
 option(FULCRUM_PEERS "Build the peer-engine adapters, comparisons and benchmarks (bench/peers, docs/peers.md)" ON)
 
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(FulcrumMujoco)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -30,20 +30,8 @@ fulcrum_add_test(test_urdf urdf_test.cpp)
 
 # MuJoCo as an independent oracle (docs/oracle.md), only when MuJoCo is installed.
 if(FULCRUM_ORACLE_MUJOCO)
-  find_package(mujoco QUIET)
-  if(mujoco_FOUND AND TARGET mujoco::mujoco)
-    # MuJoCo's exported include list names /usr/include/libqhull_r/: drop entries
-    # that do not exist so a missing libqhull-dev does not break the configure.
-    get_target_property(_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-    if(_mj_inc)
-      set(_mj_inc_ok "")
-      foreach(_d IN LISTS _mj_inc)
-        if(EXISTS "${_d}")
-          list(APPEND _mj_inc_ok "${_d}")
-        endif()
-      endforeach()
-      set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mj_inc_ok}")
-    endif()
+  fulcrum_find_mujoco()
+  if(FULCRUM_HAVE_MUJOCO)
     # Tests are named oracle.* so that `ctest -R oracle` selects them.
     fulcrum_add_test(test_oracle_mujoco oracle_mujoco_test.cpp ${PROJECT_SOURCE_DIR}/bench/peers/mujoco_adapter.cpp
                      LIBS mujoco::mujoco urdfdom::urdfdom_model PREFIX "oracle.")
