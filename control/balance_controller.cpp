@@ -92,6 +92,7 @@ BalanceController::BalanceController(const sim::World& world, const BalanceContr
     sign_.push_back(Vec3(f.sigma[0], f.sigma[1], 0.0));
   }
   const size_t n = feet_.size();
+  sole_pose_.assign(n, Transform::Identity());
   last_.foot_tau_desired.assign(n, Vec3::Zero());
   last_.foot_tau_measured.assign(n, Vec3::Zero());
   last_.foot_omega.assign(n, Vec3::Zero());
@@ -103,7 +104,10 @@ void BalanceController::update(const sim::SensorReadings& s, sim::Commands& cmd)
 
   // Support point: the mean of the support soles' centres.
   Vec3 p = Vec3::Zero();
-  for (const Foot& f : feet_) p += estimator_.framePose(f.sole_frame, f.sole_in_frame).p;
+  for (size_t i = 0; i < feet_.size(); ++i) {
+    sole_pose_[i] = estimator_.framePose(feet_[i].sole_frame, feet_[i].sole_in_frame);
+    p += sole_pose_[i].p;
+  }
   p /= static_cast<double>(feet_.size());
   BalanceState& st = last_.state;
   st.support = p;
@@ -128,7 +132,7 @@ void BalanceController::update(const sim::SensorReadings& s, sim::Commands& cmd)
   const double share = 1.0 / static_cast<double>(feet_.size());
   for (size_t i = 0; i < feet_.size(); ++i) {
     Foot& f = feet_[i];
-    const Transform Xsole = estimator_.framePose(f.sole_frame, f.sole_in_frame);
+    const Transform& Xsole = sole_pose_[i];
     // Desired moment of the sole on the ground, sole axes.
     const Vec3 want = -(Xsole.R.transpose() * tau) * share;
     // Measured: the sensor's wrench (sole on ground, sensor axes, about its origin) moved to the sole centre.

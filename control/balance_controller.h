@@ -99,6 +99,7 @@ class BalanceController : public sim::Controller {
   MomentumEstimator estimator_;
   std::vector<Foot> feet_;
   std::vector<Vec3> sign_;
+  std::vector<Transform> sole_pose_;  // per foot, this update (estimator's coordinates)
   BalanceSnapshot last_;
 };
 

@@ -200,14 +200,14 @@ TEST(ScenarioRun, WritesAllOutputsWithSaneSummary) {
     EXPECT_NEAR(t, 0.001 * static_cast<double>(i), 1e-12);
     EXPECT_NEAR(c.at(i, "floor_pitch"), 15.0 * M_PI / 180.0 * std::sin(2 * M_PI * t), 1e-12) << "t = " << t;
   }
-  // sticks.csv: every 0.1 s, the three bodies (foot, upper) and the extra frames.
+  // sticks.csv: every 0.375 s (the file's sticks_every), the bodies and the extra frames.
   std::ifstream sticks(out + "/sticks.csv");
   std::string header;
   std::getline(sticks, header);
   EXPECT_EQ(header, "t,kind,name,parent,x,y,z");
   std::map<std::string, int> times;
   for (std::string line; std::getline(sticks, line);) ++times[line.substr(0, line.find(','))];
-  EXPECT_EQ(times.size(), 5u);  // 0, 0.1, 0.2, 0.3, 0.4
+  EXPECT_EQ(times.size(), 2u);  // 0 and 0.375 in the 0.5 s run
 }
 
 TEST(ScenarioRun, SameScenarioTwiceGivesTheSameStateHash) {
