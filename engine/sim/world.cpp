@@ -70,6 +70,14 @@ std::string qName(const Model& m, int k, bool velocity) {
   return "index " + std::to_string(k);
 }
 
+// The rate of the rotation vector phi of R = R0 exp(phi) for the body angular
+// velocity w (w^ = R^T dR/dt): phi' = dexp^-1_{-phi}(w) = w + phi x w / 2 +
+// phi x (phi x w) / 12, to the order RK4 needs (the next term is fourth order in phi).
+Vec3 dexpInv(const Vec3& phi, const Vec3& w) {
+  const Vec3 c = phi.cross(w);
+  return w + 0.5 * c + (1.0 / 12.0) * phi.cross(c);
+}
+
 }  // namespace
 
 World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<SoleSpec> soles,
@@ -350,11 +358,13 @@ Vec3 World::baseRate(const VecX& q, const VecX& v) const {
   return Quat(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix() * v.segment<3>(3);
 }
 
-Vec3 World::rk4Stage(double h, const VecX& vprev, const VecX& aprev, double t, VecX& vout, VecX& aout) {
+Vec3 World::rk4Stage(double h, const VecX& vprev, const VecX& aprev, const Vec3& phi, double t, VecX& vout,
+                     VecX& aout) {
   const VecX& q = state_.q;
   vout = state_.v;
   vout.noalias() += h * aprev;
   vavg_.noalias() = h * vprev;
+  if (model_.floating) vavg_.head<3>() = phi;
   integrate(q, vavg_, qtmp_);
   const Vec3 rate = baseRate(qtmp_, vout);
   evaluate(qtmp_, vout, t, false, aout);
@@ -373,11 +383,23 @@ void World::step() {
     integrate(q, vavg_, q1_);
   } else {
     const double t = state_.t;
+    // The base orientation is integrated in exponential coordinates about the
+    // step's start (Munthe-Kaas RK4): R = R0 exp(phi), phi' = dexp^-1_{-phi}(w),
+    // so each stage's rotation rate is its body angular velocity corrected by
+    // dexp^-1; without it the orientation (and the momentum) would be second
+    // order only. Joints and the base position are plain RK4.
     evaluate(q, v, t, true, a1_);
     const Vec3 pd1 = baseRate(q, v);
-    const Vec3 pd2 = rk4Stage(0.5 * dt, v, a1_, t + 0.5 * dt, v2_, a2_);
-    const Vec3 pd3 = rk4Stage(0.5 * dt, v2_, a2_, t + 0.5 * dt, v3_, a3_);
-    const Vec3 pd4 = rk4Stage(dt, v3_, a3_, t + dt, v4_, a4_);
+    const Vec3 k1 = model_.floating ? Vec3(v.head<3>()) : Vec3::Zero();
+    const Vec3 phi2 = (0.5 * dt) * k1;
+    const Vec3 pd2 = rk4Stage(0.5 * dt, v, a1_, phi2, t + 0.5 * dt, v2_, a2_);
+    const Vec3 k2 = model_.floating ? dexpInv(phi2, v2_.head<3>()) : Vec3::Zero();
+    const Vec3 phi3 = (0.5 * dt) * k2;
+    const Vec3 pd3 = rk4Stage(0.5 * dt, v2_, a2_, phi3, t + 0.5 * dt, v3_, a3_);
+    const Vec3 k3 = model_.floating ? dexpInv(phi3, v3_.head<3>()) : Vec3::Zero();
+    const Vec3 phi4 = dt * k3;
+    const Vec3 pd4 = rk4Stage(dt, v3_, a3_, phi4, t + dt, v4_, a4_);
+    const Vec3 k4 = model_.floating ? dexpInv(phi4, v4_.head<3>()) : Vec3::Zero();
     // Velocities: v + dt/6 (a1 + 2 a2 + 2 a3 + a4).
     v1_ = v;
     v1_.noalias() += (dt / 6.0) * a1_;
@@ -390,6 +412,7 @@ void World::step() {
     vavg_.noalias() += (dt / 3.0) * v2_;
     vavg_.noalias() += (dt / 3.0) * v3_;
     vavg_.noalias() += (dt / 6.0) * v4_;
+    if (model_.floating) vavg_.head<3>() = (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     integrate(q, vavg_, q1_);
     if (model_.floating) q1_.segment<3>(0) = q.segment<3>(0) + (dt / 6.0) * (pd1 + 2.0 * pd2 + 2.0 * pd3 + pd4);
   }

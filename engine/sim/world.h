@@ -184,9 +184,10 @@ class World {
   void checkState() const;
   // Base position rate R v_B in world axes (zero for a fixed base).
   Vec3 baseRate(const VecX& q, const VecX& v) const;
-  // One RK4 stage from the step's start: q (+) h vprev, v + h aprev, evaluated
-  // at time t into vout/aout; returns the stage's base position rate.
-  Vec3 rk4Stage(double h, const VecX& vprev, const VecX& aprev, double t, VecX& vout, VecX& aout);
+  // One RK4 stage from the step's start: q (+) h vprev (the base turned by the
+  // rotation vector phi instead, see step()), v + h aprev, evaluated at time t
+  // into vout/aout; returns the stage's base position rate.
+  Vec3 rk4Stage(double h, const VecX& vprev, const VecX& aprev, const Vec3& phi, double t, VecX& vout, VecX& aout);
 
   Model model_;
   Data data_;
