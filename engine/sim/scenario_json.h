@@ -1,5 +1,6 @@
-// JSON scenarios (a stop-gap until the scenario milestone's YAML/TOML files):
-// a model, a ground, soles, actuators with scripted commands, an initial
+// JSON scenarios for `fulcrum simulate` (the low-level format; the YAML
+// scenarios with controllers are apps/scenario/): a model, a ground, soles,
+// actuators with scripted commands, an initial
 // state, the stepping parameters and scripted external wrenches standing for
 // input streamed in by another tool. The schema is in docs/logs.md.
 //
