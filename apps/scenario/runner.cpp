@@ -139,7 +139,8 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     if (!model.floating) fail(s, "initial.settle", "needs a floating base (robot.floating: true)");
     if (s.sim.soles.empty()) fail(s, "initial.settle", "needs at least one sole (contact.soles)");
     // Put the lowest sole point on the ground (at t = 0), sunk by the static
-    // deflection M g / (k n) of all the sole points.
+    // deflection M g / (k n) of the points of the soles that touch: those whose
+    // lowest corner is within 1 mm of the lowest one (a lifted foot carries nothing).
     VecX q = model.neutral();
     for (const auto& [name, value] : s.q0) q[model.jointQ(model.jointIndex(name))] = value;
     q.segment<3>(0) = s.sim.base_position;
@@ -152,16 +153,21 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     Transform X_WG;
     Motion vg;
     makeGround(s.sim.ground)->evaluate(0.0, X_WG, vg);
+    std::vector<double> sole_lowest;
     double lowest = 1e300, kn = 0.0;
     for (const sim::SoleSpec& sp : s.sim.soles) {
       const Transform X = solePose(model, d, sp);
+      double l = 1e300;
       for (int a = 0; a < 2; ++a)
         for (int b = 0; b < 2; ++b) {
           const Vec3 p = X.actPoint(Vec3((a - 0.5) * sp.length, (b - 0.5) * sp.width, 0.0));
-          lowest = std::min(lowest, X_WG.actInvPoint(p).z());
+          l = std::min(l, X_WG.actInvPoint(p).z());
         }
-      kn += sp.params.stiffness * sp.nx * sp.ny;
+      sole_lowest.push_back(l);
+      lowest = std::min(lowest, l);
     }
+    for (std::size_t k = 0; k < s.sim.soles.size(); ++k)
+      if (sole_lowest[k] < lowest + 1e-3) kn += s.sim.soles[k].params.stiffness * s.sim.soles[k].nx * s.sim.soles[k].ny;
     const double deflection = d.mass * model.gravity.norm() / kn;
     const Vec3 normal = X_WG.R.col(2);
     // Moving the base by dz along world z moves the points by dz n_z along the ground normal.
