@@ -1,7 +1,6 @@
 #include "control/balance_controller.h"
 
 #include <cmath>
-#include <limits>
 
 #include "engine/algorithms/centroidal.h"
 #include "engine/algorithms/kinematics.h"
@@ -22,18 +21,14 @@ const sim::Sole& soleByName(const sim::World& w, const std::string& name, int& i
                    (known.empty() ? std::string("no soles") : known) + ")");
 }
 
-// The model frame of the sole's attachment, and the sole's placement in it.
-int soleFrame(const Model& m, const sim::Sole& s) { return m.frameIndexOrThrow(s.spec.frame); }
-
-}  // namespace
-
-namespace {
+// The estimator on the first support sole (its centre is assumed at rest).
 MomentumEstimator firstEstimator(const sim::World& w, const BalanceControllerConfig& c) {
   if (c.support.empty()) throw ModelError("balance controller: no support foot");
   int idx = -1;
   const sim::Sole& s = soleByName(w, c.support[0].sole, idx);
   return MomentumEstimator(w.model(), s.spec.frame, s.spec.placement);
 }
+
 }  // namespace
 
 BalanceController::BalanceController(const sim::World& world, const BalanceControllerConfig& config)
@@ -56,7 +51,7 @@ BalanceController::BalanceController(const sim::World& world, const BalanceContr
     const sim::Sole& sole = soleByName(world, sf.sole, f.sole);
     for (const Foot& other : feet_)
       if (other.sole == f.sole) throw ModelError("balance controller: sole '" + sf.sole + "' listed twice");
-    f.sole_frame = soleFrame(m, sole);
+    f.sole_frame = m.frameIndexOrThrow(sole.spec.frame);
     f.sole_in_frame = sole.spec.placement;
     // The sensor frame in the sole frame (both ride on the sole's body).
     const Transform Xsole = d.oMf[f.sole_frame] * f.sole_in_frame;
