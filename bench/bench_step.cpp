@@ -123,7 +123,7 @@ bool build(Case& c) {
     fn += s.normal_force;
     touching += s.points_in_contact;
   }
-  const double weight = model.total_mass * 9.81;
+  const double weight = model.totalMass() * 9.81;
   c.standing = std::abs(fn / weight - 1.0) < 0.05 && touching == 4 * static_cast<int>(c.feet.size());
   std::fprintf(stderr,
                "bench_step: %-14s nq=%3d nv=%3d  settled 1 s: base z %.4f m (start %.4f), sole load %.1f N of weight "

@@ -602,7 +602,7 @@ void compareWithLibrary(const std::string& path, bool floating) {
   ASSERT_FALSE(out.is_null());
   ASSERT_EQ(out["samples"].size(), states.size());
   EXPECT_EQ(out["model"]["joints"].get<std::vector<std::string>>(), model.joint_names);
-  EXPECT_NEAR(out["model"]["mass"].get<double>(), model.total_mass, 1e-12 * model.total_mass);
+  EXPECT_NEAR(out["model"]["mass"].get<double>(), model.totalMass(), 1e-12 * model.totalMass());
 
   const std::vector<std::string> urdf_links = urdfLinkNames(path);
   Data d(model);

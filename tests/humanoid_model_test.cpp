@@ -262,8 +262,8 @@ TEST(HumanoidModel, MassesFromTheDesign) {
   }
   EXPECT_EQ(linkDesign().size(), 27u);
   EXPECT_NEAR(sum, 8.0, 1e-12);
-  EXPECT_NEAR(m.total_mass, 8.0, 1e-9);
-  EXPECT_NEAR(load(false).total_mass, 8.0, 1e-9);
+  EXPECT_NEAR(m.totalMass(), 8.0, 1e-9);
+  EXPECT_NEAR(load(false).totalMass(), 8.0, 1e-9);
 
   // Legs heavier than arms: 1.70 vs 0.38 kg per side.
   EXPECT_NEAR(m.subtree_mass[m.bodyIndex("l_hip_yaw_link")], 1.70, 1e-12);

@@ -209,8 +209,8 @@ TEST(Laws, MomentumLawFloating) {
       forwardKinematics(m, dp, integrate(m, q, v, h), v + h * qdd);
       forwardKinematics(m, dm, integrate(m, q, v, -h), v - h * qdd);
       const Vec6 dhg = (dp.hg.m - dm.hg.m) / (2 * h);
-      const double scale = std::max(1.0, (m.total_mass * m.gravity).norm());
-      EXPECT_LE((dhg.tail<3>() - m.total_mass * m.gravity).norm(), 1e-5 * scale) << c.name;
+      const double scale = std::max(1.0, (m.totalMass() * m.gravity).norm());
+      EXPECT_LE((dhg.tail<3>() - m.totalMass() * m.gravity).norm(), 1e-5 * scale) << c.name;
       EXPECT_LE(dhg.head<3>().norm(), 1e-5 * scale) << c.name;
     }
   }
@@ -228,7 +228,7 @@ TEST_P(Identities, EnergiesMatchDefinitions) {
     const double ke_ref = 0.5 * v.dot(d.M * v);
     EXPECT_NEAR(kineticEnergy(m, d, q, v), ke_ref, 1e-12 * std::max(1.0, ke_ref)) << c.name;
     const Vec3 com = centerOfMass(m, d, q);
-    EXPECT_NEAR(potentialEnergy(m, d, q), -m.total_mass * m.gravity.dot(com), 1e-12) << c.name;
+    EXPECT_NEAR(potentialEnergy(m, d, q), -m.totalMass() * m.gravity.dot(com), 1e-12) << c.name;
   }
 }
 

@@ -1,4 +1,7 @@
 // ModelBuilder: ordering, welding, indices and validation messages.
+#include <type_traits>
+#include <utility>
+
 #include "test_util.h"
 
 namespace fulcrum::test {
@@ -33,7 +36,7 @@ TEST(Model, WeldsFixedJointsAndKeepsFrames) {
   EXPECT_EQ(m.nv, 7);
   EXPECT_EQ(m.njoints, 1);
   EXPECT_EQ(m.frames.size(), 4u);
-  EXPECT_NEAR(m.total_mass, 1.7, 1e-15);
+  EXPECT_NEAR(m.totalMass(), 1.7, 1e-15);
   EXPECT_NEAR(m.inertia[1].m, 0.7, 1e-15);
   // Merged CoM: (0.5 * 0.2 + 0.2 * 0.4) / 0.7 along z.
   EXPECT_NEAR(m.inertia[1].c.z(), (0.5 * 0.2 + 0.2 * 0.4) / 0.7, 1e-15);
@@ -184,6 +187,90 @@ TEST(Model, ValidationMessagesNameTheCulprit) {
         b.addLink("base", j, "l", box(1, 1, 1, 1));
       }),
       "joint 'j': origin is not finite");
+}
+
+}  // namespace
+}  // namespace fulcrum::test
+
+namespace fulcrum::test {
+namespace {
+
+// A chain of three bodies on a floating base, axes along y, x and a general one.
+Model chain(const Vec3& third_axis, const Inertia& second) {
+  ModelBuilder b("chain");
+  b.addRoot("base", box(2.0, 0.3, 0.2, 0.1), true);
+  b.addLink("base", rev("a", Vec3::UnitY(), Vec3(0, 0.1, 0)), "la", box(1.0, 0.1, 0.1, 0.4, Vec3(0, 0, 0.2)));
+  b.addLink("la", rev("b", Vec3::UnitX(), Vec3(0, 0, 0.4)), "lb", second);
+  b.addLink("lb", rev("c", third_axis, Vec3(0, 0, 0.3)), "lc", box(0.3, 0.1, 0.1, 0.2, Vec3(0, 0, 0.1)));
+  return b.build();
+}
+
+// Derived data cannot go stale: the arrays they depend on are read-only, and
+// the setters recompute them, so rnea(aba(tau)) = tau after any change (an
+// editable inertia used to leave the 6x6 cache behind: 0.529 instead of 1).
+static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().inertia[0])), Inertia>);
+static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().axis[0])), Vec3>);
+static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().Xtree[0])), Transform>);
+static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().parent[0])), int>);
+
+TEST(Model, SettersKeepDerivedDataConsistent) {
+  const Inertia heavy = box(5.0, 0.2, 0.1, 0.3, Vec3(0.02, 0, 0.1));
+  const Vec3 tilted = Vec3(0.3, -0.4, 0.866).normalized();
+  Model m = chain(Vec3::UnitZ(), box(0.5, 0.1, 0.1, 0.3, Vec3(0, 0, 0.15)));
+  m.setBodyInertia(2, heavy);
+  m.setJointAxis(3, tilted);
+  // The same numbers straight from the builder: every derived array and every
+  // algorithm agrees bit for bit.
+  const Model ref = chain(tilted, heavy);
+  EXPECT_EQ(m.totalMass(), ref.totalMass());
+  EXPECT_EQ(m.totalMass(), 2.0 + 1.0 + 5.0 + 0.3);
+  for (int b = 0; b < m.nb; ++b) {
+    EXPECT_EQ(m.subtree_mass[b], ref.subtree_mass[b]) << b;
+    EXPECT_EQ(m.inertia_matrix[b], ref.inertia_matrix[b]) << b;
+    EXPECT_EQ(m.axis_index[b], ref.axis_index[b]) << b;
+    EXPECT_EQ(m.axis_sign[b], ref.axis_sign[b]) << b;
+  }
+  EXPECT_EQ(m.axis_index[3], -1);  // general axis now
+  EXPECT_EQ(m.subtree_mass[1], 1.0 + 5.0 + 0.3);
+  Data d(m), dr(ref);
+  VecX q = m.neutral();
+  q.segment<3>(0) << 0.1, 0.2, 0.3;
+  q.tail(3) << 0.4, -0.7, 1.1;
+  VecX v(m.nv), tau(m.nv);
+  for (int i = 0; i < m.nv; ++i) {
+    v[i] = 0.1 * (i + 1) - 0.4;
+    tau[i] = i < 6 ? 0.0 : 0.5 * (i - 5);
+  }
+  const VecX qdd = aba(m, d, q, v, tau);
+  EXPECT_EQ(qdd, aba(ref, dr, q, v, tau));
+  const VecX back = rnea(m, d, q, v, qdd);
+  EXPECT_LE((back - tau).cwiseAbs().maxCoeff(), 1e-12) << back.transpose();
+  m.setJointPlacement(2, Transform(Eigen::AngleAxisd(0.2, Vec3::UnitZ()).toRotationMatrix(), Vec3(0, 0, 0.4)));
+  EXPECT_FALSE(m.xtree_rot_identity[2]);
+  const VecX qdd2 = aba(m, d, q, v, tau);
+  EXPECT_LE((rnea(m, d, q, v, qdd2) - tau).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Model, SettersRefuseBadInputNamingTheBody) {
+  Model m = chain(Vec3::UnitZ(), box(0.5, 0.1, 0.1, 0.3));
+  const Model before = m;
+  auto expectError = [&](auto&& f, const std::string& needle) {
+    try {
+      f();
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectError([&] { m.setBodyInertia(2, Inertia(-1.0, Vec3::Zero(), Mat3::Identity())); }, "'lb'");
+  expectError([&] { m.setBodyInertia(9, box(1, 1, 1, 1)); }, "body 9 is not in [0, 4)");
+  expectError([&] { m.setJointAxis(3, Vec3::Zero()); }, "joint axis of body 'lc': zero-length axis");
+  expectError([&] { m.setJointAxis(0, Vec3::UnitX()); }, "free-flyer has no axis");
+  expectError([&] { m.setJointAxis(1, Vec3(NAN, 0, 1)); }, "not finite");
+  expectError([&] { m.setJointPlacement(2, Transform(2.0 * Mat3::Identity(), Vec3::Zero())); }, "not a rotation");
+  // Nothing changed.
+  EXPECT_EQ(m.totalMass(), before.totalMass());
+  for (int b = 0; b < m.nb; ++b) EXPECT_EQ(m.inertia_matrix[b], before.inertia_matrix[b]);
 }
 
 }  // namespace

@@ -158,7 +158,7 @@ Maxima compare(const std::string& path, bool floating, std::string* skip_reason)
       mx.frame_p = std::max(mx.frame_p, (fd.oMf[f].p - r.body_pose[i].p).cwiseAbs().maxCoeff());
       mx.frame_R = std::max(mx.frame_R, (fd.oMf[f].R - r.body_pose[i].R).cwiseAbs().maxCoeff());
     }
-    mx.mass = std::abs(fm.total_mass - r.mass) / r.mass;
+    mx.mass = std::abs(fm.totalMass() - r.mass) / r.mass;
     ++mx.states;
   }
   return mx;

@@ -171,7 +171,7 @@ TEST(SimLog, StandScenarioCarriesTheRobotsWeightThroughTheSole) {
   // Guards the fixture itself: the robot lands and stands (so the logs below
   // hold real contact data), and the push changes the run from its step on.
   Runner run(loadScenario(kStand));
-  const double weight = run.world().model().total_mass * 9.81;
+  const double weight = run.world().model().totalMass() * 9.81;
   ASSERT_NEAR(weight, 2.8 * 9.81, 1e-9);
   while (run.stepCount() < 700) ASSERT_EQ(run.step(), StepStatus::Ok);  // t = 0.175 s, before the push
   const ForceTorqueReading& ft = run.world().sensors().ft.at(0);
@@ -700,10 +700,12 @@ TEST(SimLog, ModelHashCoversTheFileBytesAndTheModelsNumbers) {
   EXPECT_NE(modelFileHash(commented, m1), modelFileHash(xml, m1));
   // One ulp of one inertia, an axis sign, a limit, the base kind: each changes it.
   Model m = m1;
-  m.inertia[1].Ic(1, 1) = std::nextafter(m.inertia[1].Ic(1, 1), 1.0);
+  Inertia I = m.inertia[1];
+  I.Ic(1, 1) = std::nextafter(I.Ic(1, 1), 1.0);
+  m.setBodyInertia(1, I);
   EXPECT_NE(modelHash(m), modelHash(m1));
   m = m1;
-  m.axis[2] = -m.axis[2];
+  m.setJointAxis(2, -m.axis[2]);
   EXPECT_NE(modelHash(m), modelHash(m1));
   m = m1;
   m.limits[0].effort = 21.0;
@@ -783,10 +785,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadScenario{"bad_integrator.yaml", {"physics.integrator: expected 'semi_implicit_euler' or 'rk4', got 'euler'"}},
         BadScenario{"bad_dt.yaml", {"physics.dt: expected a number > 0, got -0.001"}},
         BadScenario{"bad_dt_large.yaml", {"physics.dt: expected at most 0.01 s, got 0.02"}},
+        BadScenario{"bad_dt_small.yaml", {"physics.dt: expected at least 1e-06 s (1 us), got 1e-09"}},
         BadScenario{"bad_duration_type.yaml", {"physics.duration: expected a finite number, got 'long'"}},
         BadScenario{"bad_mode.yaml", {"actuators.joints.knee.mode: expected 'passive', 'torque', 'velocity' or 'position', got 'impedance'"}},
         BadScenario{"bad_actuator_joint.yaml", {"actuators.joints.hip: unknown joint 'hip'"}},
         BadScenario{"bad_initial_joint.yaml", {"initial.joints.hip: unknown joint 'hip'"}},
+        BadScenario{"bad_effort_zero.yaml", {"actuator on joint 'knee'", "effort limit is 0"}},
         BadScenario{"bad_sole_frame.yaml", {"contact.soles[0].frame: unknown frame 'toe'"}},
         BadScenario{"bad_sole_fixed_base.yaml", {"contact.soles[0].frame", "welded to the world"}},
         BadScenario{"bad_ground_type.yaml", {"ground.kind: expected 'static', 'tilting' or 'scripted', got 'bumpy'"}},
@@ -886,6 +890,52 @@ TEST(SimLog, AYamlLogWithoutTheSchemaKeyStillReplays) {
   const CliRun r = runCli({"replay", old});
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_EQ(r.out.rfind("identical: 2000 steps (1 to 2000)", 0), 0u) << r.out;
+}
+
+}  // namespace
+}  // namespace fulcrum::test
+
+namespace fulcrum::test {
+namespace {
+
+// The inertia policy of `fulcrum run` (--strict-inertia, --balance-inertia,
+// ...) is recorded in the log header; replay rebuilds the model under it, and
+// refuses flags that ask for another.
+TEST(SimLog, InertiaPolicyIsRecordedAndReplayed) {
+  const std::string scenario = testData("sim/policy_triangle.yaml");
+  // Default: the run loads with a warning naming the link.
+  const std::string plain = outDir("policy_plain");
+  CliRun r = runOk(scenario, plain, {"--quiet"});
+  EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("link 'finger'"), std::string::npos) << r.err;
+  // --strict-inertia: one-line error, exit 1, no output folder.
+  const std::string strict = outDir("policy_strict");
+  r = runCli({"run", scenario, "--out", strict, "--strict-inertia"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(r.errLines().size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("link 'finger'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(logIn(strict)));
+  // --balance-inertia: another model (hash), recorded, replayed bit for bit.
+  const std::string bal = outDir("policy_balanced");
+  r = runOk(scenario, bal, {"--quiet", "--balance-inertia"});
+  EXPECT_NE(r.err.find("balanced to their mean"), std::string::npos) << r.err;
+  const LogReader lb(logIn(bal)), lp(logIn(plain));
+  EXPECT_NE(lb.modelHash(), lp.modelHash());
+  EXPECT_NE(lb.header().find("\"balance_inertia\":true"), std::string::npos) << lb.header();
+  r = runCli({"replay", logIn(bal)});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("identical: 50 steps", 0), 0u) << r.out;
+  r = runCli({"replay", logIn(bal), "--balance-inertia"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = runCli({"replay", logIn(plain)});
+  EXPECT_EQ(r.status, 0) << r.err;
+  // Asking replay for another policy is a command-line error naming both.
+  r = runCli({"replay", logIn(bal), "--strict-inertia"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("recorded with '--balance-inertia', not '--strict-inertia'"), std::string::npos) << r.err;
+  r = runCli({"replay", logIn(plain), "--weld-massless"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("the default inertia policy (no flags)"), std::string::npos) << r.err;
 }
 
 }  // namespace

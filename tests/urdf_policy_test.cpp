@@ -117,7 +117,7 @@ TEST(InertiaPolicy, RoundingSizeNegativeMomentWithOffDiagonalTermsIsTreatedAsZer
   EXPECT_LE(std::abs(ef[0]), 1e-22);
   EXPECT_NEAR(ef[1], e[1], 1e-22);
   EXPECT_NEAR(ef[2], e[2], 1e-22);
-  EXPECT_NEAR(m.total_mass, 30.000001, 1e-12);
+  EXPECT_NEAR(m.totalMass(), 30.000001, 1e-12);
   // Alone (its own largest moment as the scale), the same tensor is refused.
   EXPECT_THROW(ModelBuilder::validateInertia(Inertia(1e-6, Vec3::Zero(), I), "link 'antenna'"), ModelError);
 }
@@ -150,7 +150,7 @@ TEST(InertiaPolicy, PointLikeDummyRootLoadsWithATriangleWarning) {
                                  ", " + num(3e-6) + ") violate the triangle inequality (" + num(-1e-22) + " + " +
                                  num(2e-22) + " < " + num(3e-6) + ")");
     EXPECT_EQ(r.model.njoints, 1);
-    EXPECT_NEAR(r.model.total_mass, 11.001, 1e-12);
+    EXPECT_NEAR(r.model.totalMass(), 11.001, 1e-12);
     // The dynamics are finite.
     Data d(r.model);
     const VecX qdd = aba(r.model, d, r.model.neutral(), VecX::Zero(r.model.nv), VecX::Zero(r.model.nv));
@@ -166,7 +166,7 @@ TEST(InertiaPolicy, PointLikeDummyRootLoadsWithATriangleWarning) {
   // Fixed base: the root's inertia is in world_inertia (with the trunk's).
   const Inertia trunk(10, Vec3(0, 0, 0.02), Vec3(0.1, 0.2, 0.25).asDiagonal());
   const Inertia root(0.001, Vec3::Zero(), mean * Mat3::Identity());
-  EXPECT_LE((b.model.world_inertia.Ic - (root + trunk).Ic).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LE((b.model.worldInertia().Ic - (root + trunk).Ic).cwiseAbs().maxCoeff(), 1e-15);
 }
 
 TEST(InertiaPolicy, SmallTriangleViolationLoadsWithAWarning) {

@@ -37,7 +37,7 @@ TEST(Urdf, EverySharedRobotLoads) {
       EXPECT_EQ(m.njoints, it->second.movable) << path;
       EXPECT_EQ(static_cast<int>(m.frames.size()), it->second.links) << path;
       // README masses are rounded to 4 significant digits.
-      EXPECT_NEAR(m.total_mass, it->second.mass, 0.006 * it->second.mass) << path;
+      EXPECT_NEAR(m.totalMass(), it->second.mass, 0.006 * it->second.mass) << path;
       EXPECT_EQ(static_cast<int>(r.warnings.size()), it->second.mimic) << path;
       EXPECT_EQ(m.nv, m.njoints + (floating ? 6 : 0)) << path;
       EXPECT_EQ(m.nq, m.njoints + (floating ? 7 : 0)) << path;
@@ -92,7 +92,7 @@ TEST(Urdf, QuirksAreHandled) {
   EXPECT_DOUBLE_EQ(m.limits[0].effort, 12.0);
   EXPECT_DOUBLE_EQ(m.limits[0].velocity, 3.0);
   EXPECT_DOUBLE_EQ(m.damping[0], 0.05);
-  EXPECT_DOUBLE_EQ(m.total_mass, 3.0);
+  EXPECT_DOUBLE_EQ(m.totalMass(), 3.0);
   EXPECT_EQ(m.frames.size(), 4u);
   // The world-welded base is counted in the CoM.
   Data d(m);

@@ -177,7 +177,7 @@ int runDynamics(const DynamicsOptions& opt) {
   ojson out;
   out["model"] = {{"name", model.name},
                   {"base", model.floating ? "floating" : "fixed"},
-                  {"mass", model.total_mass},
+                  {"mass", model.totalMass()},
                   {"joints", model.joint_names}};
   ojson samples = ojson::array();
   for (std::size_t k = 0; k < in.samples.size(); ++k) {

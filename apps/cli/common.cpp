@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "fulcrum/io/log.h"
+#include "fulcrum/engine/model.h"
 #include "fulcrum/robots/urdf_loader.h"
 
 namespace fulcrum::cli {
@@ -90,6 +91,44 @@ LoadedModel loadModel(const std::string& path, bool floating, const ModelLoadOpt
     if (msg.rfind(path, 0) != 0) msg = path + ": " + msg;
     throw InputError(msg);
   }
+}
+
+// The inertia-policy flags of every command that loads a URDF.
+void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o) {
+  cmd->add_flag("--strict-inertia", o.strict_inertia,
+                "Refuse what the inertia policy would load with a warning (docs/conventions.md)");
+  cmd->add_flag("--balance-inertia", o.balance_inertia,
+                "Set principal moments that violate the triangle inequality to their mean (as MuJoCo's balanceinertia)");
+  cmd->add_flag("--weld-massless", o.weld_massless, "Weld joints that move no inertia");
+  cmd->add_option("--massless-armature", o.massless_armature, "Give joints that move no inertia this armature [kg m^2]")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double x = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0' || !std::isfinite(x) || x < 0.0)
+              return "expected a finite number >= 0, got '" + text + "'";
+            return std::string();
+          },
+          "X >= 0"));
+}
+
+InertiaPolicy inertiaPolicy(const ModelLoadOptions& o) {
+  InertiaPolicy p;
+  p.strict_inertia = o.strict_inertia;
+  p.balance_inertia = o.balance_inertia;
+  p.weld_massless = o.weld_massless;
+  p.massless_armature = o.massless_armature;
+  return p;
+}
+
+std::string inertiaFlags(const InertiaPolicy& p) {
+  std::string s;
+  auto add = [&](const std::string& f) { s += (s.empty() ? "" : " ") + f; };
+  if (p.strict_inertia) add("--strict-inertia");
+  if (p.balance_inertia) add("--balance-inertia");
+  if (p.weld_massless) add("--weld-massless");
+  if (p.massless_armature > 0.0) add("--massless-armature " + fmt(p.massless_armature));
+  return s;
 }
 
 }  // namespace fulcrum::cli

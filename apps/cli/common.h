@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "fulcrum/engine/model.h"
 
 namespace fulcrum::cli {
@@ -40,6 +42,14 @@ struct ModelLoadOptions {
   bool weld_massless = false;
   double massless_armature = 0.0;
 };
+
+// Adds --strict-inertia, --balance-inertia, --weld-massless and
+// --massless-armature X to a command that loads a URDF.
+void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o);
+// The policy the flags ask for.
+InertiaPolicy inertiaPolicy(const ModelLoadOptions& o);
+// The flags that give a policy, as one would type them ("" for the default).
+std::string inertiaFlags(const InertiaPolicy& p);
 
 struct LoadedModel {
   Model model;

@@ -22,7 +22,7 @@ ModelSummary summarize(const Model& model) {
   s.bodies = model.nb;
   s.nq = model.nq;
   s.nv = model.nv;
-  s.mass = model.total_mass;
+  s.mass = model.totalMass();
 
   Data data(model);
   forwardKinematics(model, data, model.neutral());

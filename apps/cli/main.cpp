@@ -38,25 +38,6 @@ int fail(int status, const std::string& message) {
   return status;
 }
 
-// The inertia-policy flags of every command that loads a URDF.
-void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o) {
-  cmd->add_flag("--strict-inertia", o.strict_inertia,
-                "Refuse what the inertia policy would load with a warning (docs/conventions.md)");
-  cmd->add_flag("--balance-inertia", o.balance_inertia,
-                "Set principal moments that violate the triangle inequality to their mean (as MuJoCo's balanceinertia)");
-  cmd->add_flag("--weld-massless", o.weld_massless, "Weld joints that move no inertia");
-  cmd->add_option("--massless-armature", o.massless_armature, "Give joints that move no inertia this armature [kg m^2]")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            char* end = nullptr;
-            const double x = std::strtod(text.c_str(), &end);
-            if (end == text.c_str() || *end != '\0' || !std::isfinite(x) || x < 0.0)
-              return "expected a finite number >= 0, got '" + text + "'";
-            return std::string();
-          },
-          "X >= 0"));
-}
-
 int run(int argc, char** argv) {
   CLI::App app{"Fulcrum: whole-body dynamics of humanoid robots from URDF models.", "fulcrum"};
   app.require_subcommand(1);

@@ -60,6 +60,7 @@ RunCommand::RunCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd_->add_option("--checkpoint", checkpoint_, "Checkpoint file written at --checkpoint-at (atomically)");
   cmd_->add_option("--resume", resume_, "Start from this checkpoint instead of the initial state");
+  addModelLoadFlags(cmd_, load_);  // recorded in the log header; replay uses them
 }
 
 int RunCommand::run() const {
@@ -70,6 +71,7 @@ int RunCommand::run() const {
   try {
     scenario::ScenarioSpec spec = scenario::loadScenario(scenario_);
     if (duration_ > 0) scenario::setDuration(spec, duration_);
+    spec.inertia_policy = inertiaPolicy(load_);
     scenario::RunOptions opt;
     opt.out_dir = out_.empty() ? (std::filesystem::path("out") / spec.name).string() : out_;
     opt.quiet = quiet_;
@@ -84,6 +86,7 @@ int RunCommand::run() const {
                          std::to_string(start) + " to " + std::to_string(spec.steps));
     }
     const scenario::RunResult res = scenario::runScenario(spec, opt);
+    for (const std::string& w : res.model_warnings) std::cerr << "fulcrum: warning: " << oneLine(w) << "\n";
     if (!quiet_) {
       std::cout << "scenario " << spec.name << ": " << (res.fell ? "FELL" : "did not fall");
       if (res.fell) std::cout << " (" << res.fell_reason << " at t = " << fmt(res.fell_time_s) << " s)";

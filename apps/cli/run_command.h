@@ -1,5 +1,5 @@
 // `fulcrum run SCENARIO.yaml [--out DIR] [--quiet] [--duration S] [--figures]
-//              [--checkpoint-at K --checkpoint FILE] [--resume FILE]`:
+//              [--checkpoint-at K --checkpoint FILE] [--resume FILE] [inertia flags]`:
 // runs a YAML scenario (docs/scenarios.md) and writes DIR/run.flog,
 // signals.csv, sticks.csv and summary.json; with --figures also the PNG
 // figures of scripts/plot_run.py; a checkpoint after step K; or starts from a
@@ -9,6 +9,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "common.h"
 
 namespace fulcrum::cli {
 
@@ -25,6 +27,7 @@ class RunCommand {
   double duration_ = 0.0;
   long checkpoint_at_ = -1;
   std::string checkpoint_, resume_;
+  ModelLoadOptions load_;
 };
 
 }  // namespace fulcrum::cli

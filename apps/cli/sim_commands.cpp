@@ -53,12 +53,19 @@ std::uint64_t wordAt(const unsigned char* rec, std::size_t i) {
   return x;
 }
 
-int replay(const ReplayOptions& opt) {
-  const LogReader log(opt.log);
+int replay(const LogReader& log, const ModelLoadOptions& load) {
   // The scenario library rebuilds the world and the controller from the
-  // recorded YAML text (a JSON scenario's log is refused, naming its format).
+  // recorded YAML text (a JSON scenario's log is refused, naming its format),
+  // under the recorded inertia policy: flags that ask for another are refused.
   const std::unique_ptr<scenario::Runner> runner = scenario::makeReplayRunner(log.header(), log.path());
   scenario::Runner& run = *runner;
+  const std::string asked = inertiaFlags(inertiaPolicy(load));
+  const std::string recorded = inertiaFlags(run.spec().inertia_policy);
+  if (!asked.empty() && asked != recorded)
+    throw UsageError("replay " + log.path() + ": the log was recorded with " +
+                     (recorded.empty() ? std::string("the default inertia policy (no flags)") : "'" + recorded + "'") +
+                     ", not '" + asked + "'; replay always uses the recorded policy (drop the flags or give the same)");
+  for (const std::string& w : run.modelWarnings()) std::cerr << "fulcrum: warning: " << oneLine(w) << "\n";
   World& world = run.world();
   if (run.modelHash() != log.modelHash()) {
     std::string why;
@@ -217,7 +224,10 @@ int logCsv(const LogCsvOptions& opt) {
 }  // namespace
 
 int runReplay(const ReplayOptions& opt) {
-  return guarded([&] { return replay(opt); });
+  return guarded([&] { return replay(LogReader(opt.log), opt.load); });
+}
+int replayLog(const LogReader& log, const ModelLoadOptions& load) {
+  return guarded([&] { return replay(log, load); });
 }
 int runLogCsv(const LogCsvOptions& opt) {
   return guarded([&] { return logCsv(opt); });
@@ -227,6 +237,7 @@ SimCommands::SimCommands(CLI::App& app) {
   replay_cmd_ = app.add_subcommand("replay", "Re-simulate a log from its header and recorded inputs; compare every "
                                              "step bit for bit.");
   replay_cmd_->add_option("log", replay_.log, "Log file (.flog)")->required();
+  addModelLoadFlags(replay_cmd_, replay_.load);
 
   csv_cmd_ = app.add_subcommand("log-csv", "Export signals of a log as CSV.");
   csv_cmd_->add_option("log", csv_.log, "Log file (.flog)")->required();

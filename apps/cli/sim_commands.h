@@ -10,12 +10,18 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fulcrum/io/log.h"
+#include "common.h"
+
 namespace fulcrum::cli {
 
 struct ReplayOptions {
   std::string log;
+  ModelLoadOptions load;  // if given, must be the policy the log was recorded with
 };
 int runReplay(const ReplayOptions& opt);
+// The same on a log already read (the log fuzz target).
+int replayLog(const sim::LogReader& log, const ModelLoadOptions& load = {});
 
 struct LogCsvOptions {
   std::string log;

@@ -20,7 +20,7 @@ const Force& computeCentroidalMomentum(const Model& m, Data& d, const VecX& q, c
   detail::checkQ(m, "computeCentroidalMomentum", q);
   detail::checkV(m, "computeCentroidalMomentum", "v", v);
   // Independent body-frame recursion: local velocities, then eq. 13 summed link by link.
-  Vec3 mr = m.world_inertia.m * m.world_inertia.c;  // sum m_i r_i
+  Vec3 mr = m.worldInertia().m * m.worldInertia().c;  // sum m_i r_i
   Vec3 P = Vec3::Zero();                           // sum m_i dr_i/dt
   Vec3 Lo = Vec3::Zero();                          // angular momentum about the world origin
   for (int i = 0; i < m.nb; ++i) {
@@ -54,7 +54,7 @@ const Force& computeCentroidalMomentum(const Model& m, Data& d, const VecX& q, c
     P += I.m * rdot;
     Lo += r.cross(I.m * rdot) + O.R * (I.Ic * w);          // eq. 13 term
   }
-  d.mass = m.total_mass;
+  d.mass = m.totalMass();
   d.com = d.mass > 0.0 ? Vec3(mr / d.mass) : Vec3::Zero();
   d.vcom = d.mass > 0.0 ? Vec3(P / d.mass) : Vec3::Zero();
   d.hO = Force(Lo, P);

@@ -34,7 +34,7 @@ Data::Data(const Model& m)
   model_nv = m.nv;
   model_nb = m.nb;
   model_nframes = static_cast<int>(m.frames.size());
-  mass = m.total_mass;
+  mass = m.totalMass();
   // Frames welded to the world never move: set them once.
   for (size_t k = 0; k < m.frames.size(); ++k)
     if (m.frames[k].body < 0) oMf[k] = m.frames[k].placement;

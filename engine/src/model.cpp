@@ -33,6 +33,67 @@ bool finite(const Transform& X) { return X.R.allFinite() && X.p.allFinite(); }
 
 }  // namespace
 
+void Model::updateDerived() {
+  Model& m = *this;
+  m.inertia_matrix.v_.clear();
+  m.axis_index.v_.assign(m.nb, -1);
+  m.axis_sign.v_.assign(m.nb, 1.0);
+  m.xtree_rot_identity.v_.assign(m.nb, false);
+  m.subtree_mass.v_.assign(m.nb, 0.0);
+  for (int b = 0; b < m.nb; ++b) {
+    for (int k = 0; k < 3; ++k) {
+      // Exactly +-e_k after normalisation (the other components are exactly zero).
+      if (m.axis[b][(k + 1) % 3] == 0.0 && m.axis[b][(k + 2) % 3] == 0.0 && m.axis[b][k] != 0.0) {
+        m.axis_index.v_[b] = k;
+        m.axis_sign.v_[b] = m.axis[b][k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    m.xtree_rot_identity.v_[b] = m.Xtree[b].R == Mat3::Identity();
+    m.subtree_mass.v_[b] = m.inertia[b].m;
+    m.inertia_matrix.v_.push_back(m.inertia[b].matrix());
+  }
+  for (int b = m.nb - 1; b >= 0; --b)
+    if (m.parent[b] >= 0) m.subtree_mass.v_[m.parent[b]] += m.subtree_mass[b];
+
+  m.total_mass_ = m.world_inertia_.m;
+  for (int b = 0; b < m.nb; ++b) m.total_mass_ += m.inertia[b].m;
+}
+
+void Model::checkBody(int body, const char* what) const {
+  if (body < 0 || body >= nb)
+    throw ModelError(std::string(what) + ": body " + std::to_string(body) + " is not in [0, " + std::to_string(nb) +
+                     ") (model '" + name + "')");
+}
+
+void Model::setBodyInertia(int body, const Inertia& I) {
+  checkBody(body, "setBodyInertia");
+  ModelBuilder::validateInertia(I, "model '" + name + "': body '" + body_names[body] + "'");
+  inertia.v_[body] = I;
+  updateDerived();
+}
+
+void Model::setJointPlacement(int body, const Transform& X) {
+  checkBody(body, "setJointPlacement");
+  const std::string what = "model '" + name + "': joint placement of body '" + body_names[body] + "'";
+  if (!X.R.allFinite() || !X.p.allFinite()) throw ModelError(what + ": not finite");
+  if ((X.R.transpose() * X.R - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || X.R.determinant() < 0.0)
+    throw ModelError(what + ": not a rotation");
+  if (jtype[body] == JointType::Free && !(X.R == Mat3::Identity() && X.p == Vec3::Zero()))
+    throw ModelError(what + ": the free-flyer's joint frame is the world frame");
+  Xtree.v_[body] = X;
+  updateDerived();
+}
+
+void Model::setJointAxis(int body, const Vec3& a) {
+  checkBody(body, "setJointAxis");
+  const std::string what = "model '" + name + "': joint axis of body '" + body_names[body] + "'";
+  if (jtype[body] == JointType::Free) throw ModelError(what + ": the free-flyer has no axis");
+  if (!a.allFinite()) throw ModelError(what + ": not finite");
+  if (a.norm() < 1e-9) throw ModelError(what + ": zero-length axis");
+  axis.v_[body] = a.normalized();
+  updateDerived();
+}
+
 int Model::jointIndex(const std::string& n) const {
   for (int j = 0; j < njoints; ++j)
     if (joint_names[j] == n) return j;
@@ -226,7 +287,7 @@ namespace {
 // between two coaxial joints) is left to ABA, which names the joint at run time.
 std::vector<int> masslessBodies(const Model& m) {
   std::vector<int> out;
-  const double thr = 1e-14 * std::max(1.0, m.total_mass);
+  const double thr = 1e-14 * std::max(1.0, m.totalMass());
   const auto zero = [&](int b) { return m.inertia[b].m <= thr && m.inertia[b].Ic.cwiseAbs().maxCoeff() <= thr; };
   std::vector<Transform> X(m.nb);  // body pose in body b's frame at q = 0
   for (int b = 0; b < m.nb; ++b) {
@@ -388,12 +449,12 @@ Model ModelBuilder::assemble(const std::vector<Link>& links) const {
     if (L.parent < 0) {
       if (floating_) {
         link_body[l] = 0;
-        m.parent.push_back(-1);
-        m.jtype.push_back(JointType::Free);
-        m.Xtree.push_back(Transform::Identity());
-        m.axis.push_back(Vec3::Zero());
+        m.parent.v_.push_back(-1);
+        m.jtype.v_.push_back(JointType::Free);
+        m.Xtree.v_.push_back(Transform::Identity());
+        m.axis.v_.push_back(Vec3::Zero());
         m.body_names.push_back(L.name);
-        m.inertia.push_back(Inertia::Zero());
+        m.inertia.v_.push_back(Inertia::Zero());
       }
       continue;
     }
@@ -406,16 +467,16 @@ Model ModelBuilder::assemble(const std::vector<Link>& links) const {
     }
     const int b = static_cast<int>(m.parent.size());
     link_body[l] = b;
-    m.parent.push_back(pb);
-    m.jtype.push_back(L.joint.type);
-    m.Xtree.push_back(X);
-    m.axis.push_back(L.joint.axis.normalized());
+    m.parent.v_.push_back(pb);
+    m.jtype.v_.push_back(L.joint.type);
+    m.Xtree.v_.push_back(X);
+    m.axis.v_.push_back(L.joint.axis.normalized());
     m.body_names.push_back(L.name);
-    m.inertia.push_back(Inertia::Zero());
+    m.inertia.v_.push_back(Inertia::Zero());
     m.joint_names.push_back(L.joint.name);
     m.joint_types.push_back(L.joint.type);
     m.limits.push_back(L.joint.limits);
-    m.joint_body.push_back(b);
+    m.joint_body.v_.push_back(b);
   }
   m.nb = static_cast<int>(m.parent.size());
   m.njoints = static_cast<int>(m.joint_names.size());
@@ -424,19 +485,19 @@ Model ModelBuilder::assemble(const std::vector<Link>& links) const {
   for (int l : order) {
     const Inertia Il = links[l].inertia.transformed(link_in_body[l]);
     if (link_body[l] < 0) {
-      m.world_inertia = m.world_inertia + Il;
+      m.world_inertia_ = m.world_inertia_ + Il;
     } else {
-      m.inertia[link_body[l]] = m.inertia[link_body[l]] + Il;
+      m.inertia.v_[link_body[l]] = m.inertia[link_body[l]] + Il;
     }
   }
 
   // Indices.
-  m.q_idx.resize(m.nb);
-  m.v_idx.resize(m.nb);
+  m.q_idx.v_.resize(m.nb);
+  m.v_idx.v_.resize(m.nb);
   int iq = 0, iv = 0;
   for (int b = 0; b < m.nb; ++b) {
-    m.q_idx[b] = iq;
-    m.v_idx[b] = iv;
+    m.q_idx.v_[b] = iq;
+    m.v_idx.v_[b] = iv;
     if (m.jtype[b] == JointType::Free) {
       iq += 7;
       iv += 6;
@@ -448,20 +509,20 @@ Model ModelBuilder::assemble(const std::vector<Link>& links) const {
   m.nq = iq;
   m.nv = iv;
 
-  m.subtree_end.resize(m.nb);
-  for (int b = 0; b < m.nb; ++b) m.subtree_end[b] = b + 1;
+  m.subtree_end.v_.resize(m.nb);
+  for (int b = 0; b < m.nb; ++b) m.subtree_end.v_[b] = b + 1;
   for (int b = m.nb - 1; b >= 0; --b)
-    if (m.parent[b] >= 0) m.subtree_end[m.parent[b]] = std::max(m.subtree_end[m.parent[b]], m.subtree_end[b]);
+    if (m.parent[b] >= 0) m.subtree_end.v_[m.parent[b]] = std::max(m.subtree_end[m.parent[b]], m.subtree_end[b]);
 
   m.armature.assign(m.nv, 0.0);
   m.damping.assign(m.nv, 0.0);
-  m.dof_parent.assign(m.nv, -1);
+  m.dof_parent.v_.assign(m.nv, -1);
   for (int b = 0; b < m.nb; ++b) {
     if (m.jtype[b] == JointType::Free) {
-      for (int k = 1; k < 6; ++k) m.dof_parent[m.v_idx[b] + k] = m.v_idx[b] + k - 1;
+      for (int k = 1; k < 6; ++k) m.dof_parent.v_[m.v_idx[b] + k] = m.v_idx[b] + k - 1;
     } else {
       const int p = m.parent[b];
-      m.dof_parent[m.v_idx[b]] = p < 0 ? -1 : (m.jtype[p] == JointType::Free ? m.v_idx[p] + 5 : m.v_idx[p]);
+      m.dof_parent.v_[m.v_idx[b]] = p < 0 ? -1 : (m.jtype[p] == JointType::Free ? m.v_idx[p] + 5 : m.v_idx[p]);
     }
   }
   for (int l = 1; l < nl; ++l) {
@@ -477,27 +538,7 @@ Model ModelBuilder::assemble(const std::vector<Link>& links) const {
   for (const ExtraFrame& f : extra_frames_)
     m.frames.push_back({f.name, link_body[f.link], link_in_body[f.link] * f.placement, Frame::Kind::Extra});
 
-  m.axis_index.assign(m.nb, -1);
-  m.axis_sign.assign(m.nb, 1.0);
-  m.xtree_rot_identity.assign(m.nb, false);
-  m.subtree_mass.assign(m.nb, 0.0);
-  for (int b = 0; b < m.nb; ++b) {
-    for (int k = 0; k < 3; ++k) {
-      // Exactly +-e_k after normalisation (the other components are exactly zero).
-      if (m.axis[b][(k + 1) % 3] == 0.0 && m.axis[b][(k + 2) % 3] == 0.0 && m.axis[b][k] != 0.0) {
-        m.axis_index[b] = k;
-        m.axis_sign[b] = m.axis[b][k] > 0 ? 1.0 : -1.0;
-      }
-    }
-    m.xtree_rot_identity[b] = m.Xtree[b].R == Mat3::Identity();
-    m.subtree_mass[b] = m.inertia[b].m;
-    m.inertia_matrix.push_back(m.inertia[b].matrix());
-  }
-  for (int b = m.nb - 1; b >= 0; --b)
-    if (m.parent[b] >= 0) m.subtree_mass[m.parent[b]] += m.subtree_mass[b];
-
-  m.total_mass = m.world_inertia.m;
-  for (int b = 0; b < m.nb; ++b) m.total_mass += m.inertia[b].m;
+  m.updateDerived();
 
   return m;
 }

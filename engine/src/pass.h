@@ -157,8 +157,8 @@ inline void velocityStep(const Model& m, Data& d, int i, const VecX& v) {
 
 // Accumulates the in-pass centroidal sums into data (call with the sums).
 inline void finishCentroidal(const Model& m, Data& d, const Vec3& mc, const Force& hO) {
-  const Inertia& W = m.world_inertia;
-  d.mass = m.total_mass;
+  const Inertia& W = m.worldInertia();
+  d.mass = m.totalMass();
   d.com = d.mass > 0.0 ? Vec3((mc + W.m * W.c) / d.mass) : Vec3::Zero();
   d.hO = hO;
   d.vcom = d.mass > 0.0 ? Vec3(hO.lin() / d.mass) : Vec3::Zero();
@@ -166,8 +166,8 @@ inline void finishCentroidal(const Model& m, Data& d, const Vec3& mc, const Forc
 }
 
 inline void finishCom(const Model& m, Data& d, const Vec3& mc) {
-  const Inertia& W = m.world_inertia;
-  d.mass = m.total_mass;
+  const Inertia& W = m.worldInertia();
+  d.mass = m.totalMass();
   d.com = d.mass > 0.0 ? Vec3((mc + W.m * W.c) / d.mass) : Vec3::Zero();
 }
 

@@ -194,6 +194,8 @@ void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
                "max_position"});
     w.dt = positive(c, n, "dt", key, w.dt);
     if (w.dt > kMaxDt) c.fail("physics.dt", "expected at most 0.01 s, got " + sim::shortest(w.dt), n["dt"]);
+    if (w.dt < kMinDt)
+      c.fail("physics.dt", "expected at least 1e-06 s (1 us), got " + sim::shortest(w.dt), n["dt"]);
     w.max_velocity = positive(c, n, "max_velocity", key, w.max_velocity);
     w.max_position = positive(c, n, "max_position", key, w.max_position);
     if (n["control_every"] && n["control_rate_hz"])

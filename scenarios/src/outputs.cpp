@@ -462,6 +462,7 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   sim::World& w = r.world();
   const Model& m = w.model();
   const double dt = w.config().dt;
+  res.model_warnings = r.modelWarnings();
 
   std::string start_checkpoint;
   if (!opt.resume_path.empty()) {

@@ -110,7 +110,15 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   }
   Model model;
   try {
-    model = robots::loadUrdfString(urdf_, s.model_path, robots::UrdfOptions{s.floating}).model;
+    robots::UrdfOptions o;
+    o.floating = s.floating;
+    o.strict_inertia = s.inertia_policy.strict_inertia;
+    o.balance_inertia = s.inertia_policy.balance_inertia;
+    o.weld_massless = s.inertia_policy.weld_massless;
+    o.massless_armature = s.inertia_policy.massless_armature;
+    robots::UrdfResult loaded = robots::loadUrdfString(urdf_, s.model_path, o);
+    model = std::move(loaded.model);
+    model_warnings_ = std::move(loaded.warnings);
   } catch (const ModelError& e) {
     std::string msg = e.what();
     if (msg.rfind(s.model_path, 0) != 0) msg = s.model_path + ": " + msg;
@@ -423,7 +431,11 @@ void Runner::restore(const sim::Checkpoint& ck, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(source + ": " + e.what());
   }
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // fuzzers reach past the hash (docs/fuzzing.md)
   if (world_->stateHash() != ck.state_hash)
+#else
+  if (false)
+#endif
     throw ScenarioError(source + ": corrupt checkpoint: state hash " + sim::hex64(world_->stateHash()) +
                         " after restore, the checkpoint says " + sim::hex64(ck.state_hash));
 }
@@ -444,6 +456,11 @@ std::string Runner::logHeader(const std::string& start_checkpoint) const {
   h["model_hash"] = sim::hex64(model_hash_);
   h["model_numbers_hash"] = sim::hex64(sim::modelHash(w.model()));
   h["floating"] = w.model().floating;
+  const InertiaPolicy& ip = spec_.inertia_policy;
+  h["inertia_policy"] = {{"strict_inertia", ip.strict_inertia},
+                         {"balance_inertia", ip.balance_inertia},
+                         {"weld_massless", ip.weld_massless},
+                         {"massless_armature", ip.massless_armature}};
   h["dt"] = w.config().dt;
   h["control_every"] = w.config().control_every;
   h["integrator"] = sim::integratorName(w.config().integrator);
@@ -476,6 +493,16 @@ std::unique_ptr<Runner> makeReplayRunner(const std::string& header_json, const s
     spec.path = h.at("scenario_path").get<std::string>();
     spec.model_path = h.at("model_path").get<std::string>();
     setDuration(spec, h.at("duration").get<double>());
+    // Logs written before the policy was recorded used the default one.
+    if (const auto ip = h.find("inertia_policy"); ip != h.end()) {
+      spec.inertia_policy.strict_inertia = ip->at("strict_inertia").get<bool>();
+      spec.inertia_policy.balance_inertia = ip->at("balance_inertia").get<bool>();
+      spec.inertia_policy.weld_massless = ip->at("weld_massless").get<bool>();
+      const double a = ip->at("massless_armature").get<double>();
+      if (!std::isfinite(a) || a < 0.0 || a > 1e9)
+        throw ScenarioError("corrupt header: inertia_policy.massless_armature = " + formatNumber(a));
+      spec.inertia_policy.massless_armature = a;
+    }
   } catch (const nlohmann::json::exception& e) {
     throw ScenarioError(source + ": corrupt header: " + e.what());
   } catch (const ScenarioError& e) {

@@ -302,7 +302,7 @@ int fulcrum_model_joint_index(const fulcrum_model* m, const char* name) {
 
 double fulcrum_model_mass(const fulcrum_model* m) {
   if (!m) return fail("fulcrum_model_mass", "model is NULL"), std::numeric_limits<double>::quiet_NaN();
-  return m->m->total_mass;
+  return m->m->totalMass();
 }
 
 int fulcrum_model_gravity(const fulcrum_model* m, double g[3]) {

@@ -377,7 +377,7 @@ PYBIND11_MODULE(_fulcrum, m) {
                                for (const auto& f : x.frames) n.push_back(f.name);
                                return n;
                              })
-      .def_property_readonly("mass", [](const Model& x) { return x.total_mass; })
+      .def_property_readonly("mass", [](const Model& x) { return x.totalMass(); })
       .def_property_readonly("gravity", [](const Model& x) { return vectorOut(x.gravity); })
       .def("joint_q_index", [](const Model& x, const std::string& n) { return x.jointQ(jointIndex(x, n)); }, py::arg("name"),
            "Index of the joint's position in q.")

@@ -156,7 +156,7 @@ std::uint64_t modelHash(const Model& m) {
     hashInt(h, static_cast<int>(f.kind));
     hashTransform(h, f.placement);
   }
-  hashInertia(h, m.world_inertia);
+  hashInertia(h, m.worldInertia());
   hashDoubles(h, m.gravity.data(), 3);
   return h;
 }
@@ -479,6 +479,19 @@ LogReader::LogReader(const std::string& path) : path_(path) {
     if (size > 0 && !in.read(reinterpret_cast<char*>(bytes_.data()), static_cast<std::streamsize>(size)))
       fail("cannot read log: read error");
   }
+  parse();
+}
+
+LogReader::LogReader(const std::string& source, std::vector<unsigned char> bytes)
+    : path_(source), bytes_(std::move(bytes)) {
+  if (bytes_.size() > kMaxLogBytes)
+    throw LogError(path_ + ": log of " + std::to_string(bytes_.size()) + " bytes is larger than the reader's limit of " +
+                   std::to_string(kMaxLogBytes) + " bytes");
+  parse();
+}
+
+void LogReader::parse() {
+  auto fail = [&](const std::string& what) -> void { throw LogError(path_ + ": " + what); };
   const std::size_t S = bytes_.size();
   const unsigned char* b = bytes_.data();
   if (S == 0) fail("empty file, not a Fulcrum log");
@@ -580,7 +593,11 @@ LogReader::LogReader(const std::string& path) : path_(path) {
     const std::uint64_t rh = recordHash(record(i), R);
     h = fnv1a(&rh, 8, h);
   }
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // fuzzers reach past the hash (docs/fuzzing.md)
   if (h != run_hash_)
+#else
+  if (false)
+#endif
     fail("corrupt: the whole-run hash " + hex64(run_hash_) + " does not match the records' " + hex64(h));
 }
 

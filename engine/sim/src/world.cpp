@@ -114,7 +114,13 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
     act_q_.push_back(model_.jointQ(j));
     const double J = s.inertia > 0.0 ? s.inertia : d0.M(iv, iv);
     act_gain_.push_back(J / s.time_constant);
-    act_limit_.push_back(s.effort_limit > 0.0 ? s.effort_limit : model_.limits[j].effort);
+    const double limit = s.effort_limit > 0.0 ? s.effort_limit : model_.limits[j].effort;
+    // A limit of 0 (URDF <limit effort="0">, urdfdom's value when the
+    // attribute is left out) would silently clamp the servo to no torque at all.
+    if (!(limit > 0.0))
+      throw ModelError("actuator on joint '" + s.joint + "': the joint's effort limit is 0 (URDF <limit effort=\"0\">), "
+                       "so the servo could apply no torque; give the joint an effort limit or the actuator an effort_limit");
+    act_limit_.push_back(limit);
   }
 
   // Force/torque sensor frames, one per sole.

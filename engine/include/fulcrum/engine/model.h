@@ -53,6 +53,39 @@ struct Frame {
   Kind kind = Kind::Link;
 };
 
+class ModelBuilder;
+
+// An array of the Model that only the Model and its builder can change (the
+// arrays that derived data depend on): read it like a const std::vector.
+template <class T>
+class ModelArray {
+ public:
+  using value_type = T;
+  using const_reference = typename std::vector<T>::const_reference;
+  using const_iterator = typename std::vector<T>::const_iterator;
+  using iterator = const_iterator;
+  const_reference operator[](std::size_t i) const { return v_[i]; }
+  std::size_t size() const { return v_.size(); }
+  bool empty() const { return v_.empty(); }
+  const_iterator begin() const { return v_.cbegin(); }
+  const_iterator end() const { return v_.cend(); }
+  const std::vector<T>& vector() const { return v_; }
+  operator const std::vector<T>&() const { return v_; }
+  friend bool operator==(const ModelArray& a, const std::vector<T>& b) { return a.v_ == b; }
+  friend bool operator==(const ModelArray& a, const ModelArray& b) { return a.v_ == b.v_; }
+
+ private:
+  friend struct Model;
+  friend class ModelBuilder;
+  std::vector<T> v_;
+};
+
+// A Model is made by ModelBuilder (or the URDF loader). The tree, the joint
+// axes and placements and the inertias are read-only arrays: the cached data
+// derived from them (6x6 inertias, subtree masses, the total mass, the axis
+// dispatch) stay consistent because only the setters below change them.
+// Gravity, names, joint limits, armature, damping and frames have no derived
+// data and are plain fields.
 struct Model {
   std::string name;
   bool floating = false;
@@ -63,43 +96,53 @@ struct Model {
   int njoints = 0;  // named movable joints (free-flyer excluded)
 
   // --- per body [nb] -------------------------------------------------------
-  std::vector<int> parent;          // parent body, -1 = world
-  std::vector<JointType> jtype;     // joint connecting the body to its parent
-  std::vector<Transform> Xtree;     // joint frame in the parent body frame
-  std::vector<Vec3> axis;           // unit joint axis, body coordinates
-  std::vector<Inertia> inertia;     // body inertia incl. welded links, body frame
-  std::vector<int> q_idx;           // first index in q
-  std::vector<int> v_idx;           // first index in v
-  std::vector<int> subtree_end;     // bodies i..subtree_end[i]-1 form i's subtree
+  ModelArray<int> parent;           // parent body, -1 = world
+  ModelArray<JointType> jtype;      // joint connecting the body to its parent
+  ModelArray<Transform> Xtree;      // joint frame in the parent body frame
+  ModelArray<Vec3> axis;            // unit joint axis, body coordinates
+  ModelArray<Inertia> inertia;      // body inertia incl. welded links, body frame
+  ModelArray<int> q_idx;            // first index in q
+  ModelArray<int> v_idx;            // first index in v
+  ModelArray<int> subtree_end;      // bodies i..subtree_end[i]-1 form i's subtree
   std::vector<std::string> body_names;  // name of the link that defines the body
   // Derived, for fast joint dispatch: axis is +-e_k (axis_index k in 0..2, sign
   // axis_sign) or general (axis_index -1); Xtree[i].R is exactly identity.
-  std::vector<int> axis_index;
-  std::vector<double> axis_sign;
-  std::vector<bool> xtree_rot_identity;
-  std::vector<double> subtree_mass;     // mass of body i and its descendants
-  std::vector<Mat6> inertia_matrix;     // inertia[i] as a 6x6 matrix (body frame)
+  ModelArray<int> axis_index;
+  ModelArray<double> axis_sign;
+  ModelArray<bool> xtree_rot_identity;
+  ModelArray<double> subtree_mass;  // mass of body i and its descendants
+  ModelArray<Mat6> inertia_matrix;  // inertia[i] as a 6x6 matrix (body frame)
 
   // --- per named joint [njoints], engine order (= v order after the base) --
   std::vector<std::string> joint_names;
   std::vector<JointType> joint_types;   // Revolute, Continuous or Prismatic
   std::vector<JointLimits> limits;
-  std::vector<int> joint_body;          // body moved by the joint
+  ModelArray<int> joint_body;           // body moved by the joint
 
   // --- per velocity index [nv] ---------------------------------------------
   std::vector<double> armature;     // reflected rotor inertia, added to M's diagonal
   std::vector<double> damping;      // viscous damping: tau_damping = -damping * v
-  std::vector<int> dof_parent;      // parent dof in the tree (-1 for none): for LTDL
+  ModelArray<int> dof_parent;       // parent dof in the tree (-1 for none): for LTDL
 
   // --- frames: every link, then extra frames --------------------------------
   std::vector<Frame> frames;
 
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);
+
   // Mass welded to the world (root link of a fixed-base model), world frame.
   // Counted in mass, CoM and potential energy; it never moves.
-  Inertia world_inertia;
+  const Inertia& worldInertia() const { return world_inertia_; }
+  // Mass of every body plus the world-welded mass.
+  double totalMass() const { return total_mass_; }
 
-  Vec3 gravity = Vec3(0.0, 0.0, -9.81);
-  double total_mass = 0.0;
+  // The only ways to change what derived data depend on; each checks its
+  // input, throws ModelError naming the body and recomputes the derived data.
+  // A physical inertia (ModelBuilder::validateInertia, strict) for body b.
+  void setBodyInertia(int body, const Inertia& I);
+  // The joint frame of body b in its parent's frame (a rotation and a finite translation).
+  void setJointPlacement(int body, const Transform& X);
+  // The joint axis of body b (1-DoF joints; normalised, non-zero, finite).
+  void setJointAxis(int body, const Vec3& axis);
 
   // Lookups: -1 when absent.
   int jointIndex(const std::string& joint_name) const;
@@ -114,6 +157,13 @@ struct Model {
 
   // Neutral configuration: zero joints, identity base orientation.
   VecX neutral() const;
+
+ private:
+  friend class ModelBuilder;
+  void updateDerived();      // axis dispatch, 6x6 inertias, subtree and total masses
+  void checkBody(int body, const char* what) const;
+  Inertia world_inertia_;
+  double total_mass_ = 0.0;
 };
 
 // How build() treats unphysical inertias and joints that move no inertia

@@ -41,6 +41,7 @@ class ScenarioError : public std::runtime_error {
 // ---- the one rule set (docs/scenarios.md, "Rules for every value") ----------
 
 inline constexpr double kMaxDt = 0.01;             // largest physics step [s]
+inline constexpr double kMinDt = 1e-6;             // smallest physics step [s] (1 us: 1e9 steps are 1000 s)
 inline constexpr double kMaxMagnitude = 1e9;       // any number beyond this is a mistake
 inline constexpr long kMaxSteps = 1000000000L;     // any time or duration, in physics steps
 // The number of physics steps that covers `seconds`: ceil(seconds / dt), where
@@ -136,6 +137,9 @@ struct ScenarioSpec {
   // robot
   std::string model_path;            // the URDF, resolved against base_dir
   bool floating = true;
+  // How the URDF's inertias are treated (docs/conventions.md, "Inertia
+  // policy"); set by the CLI's --strict-inertia etc., recorded in the log header.
+  InertiaPolicy inertia_policy;
   // physics + sensors
   sim::WorldConfig config;
   double duration = 5.0;             // [s]
@@ -241,6 +245,8 @@ class Runner {
   std::shared_ptr<const sim::Ground> ground() const { return ground_; }
 
   const std::string& urdfBytes() const { return urdf_; }
+  // What the URDF loader warned about under the scenario's inertia policy.
+  const std::vector<std::string>& modelWarnings() const { return model_warnings_; }
   std::uint64_t modelHash() const { return model_hash_; }  // sim::modelFileHash(URDF bytes, model)
   // Bodies the pushes act on (one external wrench each per step) and their links.
   const std::vector<int>& externalBodies() const { return ext_bodies_; }
@@ -287,6 +293,7 @@ class Runner {
  private:
   ScenarioSpec spec_;
   std::string urdf_;
+  std::vector<std::string> model_warnings_;
   std::uint64_t model_hash_ = 0;
   std::shared_ptr<const sim::Ground> ground_;
   std::unique_ptr<sim::World> world_;
@@ -361,6 +368,7 @@ struct RunResult {
   long log_records = 0;
   std::uint64_t log_bytes = 0;
   bool checkpoint_written = false;
+  std::vector<std::string> model_warnings;  // the URDF loader's (Runner::modelWarnings)
   // The metrics of the scenario's kind: (name, JSON value text), summary order.
   std::vector<std::pair<std::string, std::string>> headline;
 };

@@ -148,6 +148,8 @@ class LogReader {
   // Reads and validates the whole file (magic, version, sizes, header,
   // trailer, record steps, whole-run hash). Throws LogError.
   explicit LogReader(const std::string& path);
+  // The same checks on bytes already in memory; `source` names them in errors.
+  LogReader(const std::string& source, std::vector<unsigned char> bytes);
 
   const std::string& path() const { return path_; }
   // The header as JSON text (parse it with any JSON library).
@@ -172,6 +174,8 @@ class LogReader {
   std::string text(long i, int field) const;
 
  private:
+  void parse();
+
   std::string path_;
   std::vector<unsigned char> bytes_;
   std::string header_;
