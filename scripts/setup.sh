@@ -13,6 +13,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev python3-matplotlib
   # The Python module (bindings/python) and its tests.
   python3-dev pybind11-dev python3-numpy python3-pytest
+  # The fuzz targets (libFuzzer) and sanitizer builds (scripts/fuzz.sh, sanitize.sh).
+  clang libclang-rt-14-dev llvm
   libmujoco-dev libqhull-dev
   # Peer engines for bench/peers (docs/peers.md); each is optional at configure time.
   libdart-dev libdart-utils-urdf-dev libbullet-dev libbullet-extras-dev

@@ -5,6 +5,10 @@
 // allocations inside the shared libraries are counted too. Include it from
 // exactly ONE source file per test executable (the replacements are
 // definitions). glibc only: the interposed functions forward to __libc_*.
+// Under AddressSanitizer (the sanitizer build, FULCRUM_SANITIZE) the
+// sanitizer owns malloc and operator new: nothing is replaced, and the count
+// comes from its allocation hook instead, which sees every malloc, calloc,
+// realloc, aligned allocation and operator new of the process.
 #pragma once
 
 #include <atomic>
@@ -22,6 +26,25 @@ inline std::atomic<long> count{0};
 inline std::atomic<bool> counting{false};
 }  // namespace fulcrum::test::alloc
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FULCRUM_ALLOC_HOOKS 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FULCRUM_ALLOC_HOOKS 1
+#endif
+#endif
+
+#if defined(FULCRUM_ALLOC_HOOKS)
+#include <sanitizer/allocator_interface.h>
+
+namespace fulcrum::test::alloc {
+inline void onMalloc(const volatile void*, std::size_t) {
+  if (counting.load(std::memory_order_relaxed)) count.fetch_add(1, std::memory_order_relaxed);
+}
+inline void onFree(const volatile void*) {}
+inline const int installed = __sanitizer_install_malloc_and_free_hooks(onMalloc, onFree);
+}  // namespace fulcrum::test::alloc
+#else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -89,6 +112,7 @@ void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+#endif  // FULCRUM_ALLOC_HOOKS
 
 namespace fulcrum::test {
 

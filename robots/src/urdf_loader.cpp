@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 namespace fulcrum::robots {
@@ -126,10 +127,54 @@ void addSubtree(ModelBuilder& b, const urdf::Link& link, const std::string& src,
   }
 }
 
+// The joint graph, read before urdfdom sees the text: a link that is the
+// child of two joints, or joints that form a loop, are errors (urdfdom would
+// keep one parent, or drop the links of a loop, and leak the loop's objects).
+// Text that TinyXML cannot read is left to urdfdom's messages.
+void checkJointGraph(const std::string& xml, const std::string& src) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) return;
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> (joint, parent link)
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const TiXmlElement* pe = j->FirstChildElement("parent");
+    const TiXmlElement* ce = j->FirstChildElement("child");
+    const char* parent = pe ? pe->Attribute("link") : nullptr;
+    const char* child = ce ? ce->Attribute("link") : nullptr;
+    if (!name || !parent || !child) continue;  // urdfdom names what is missing
+    const auto [it, fresh] = parent_of.emplace(child, std::make_pair(std::string(name), std::string(parent)));
+    if (!fresh)
+      throw ModelError(src + ": link '" + std::string(child) + "' is the child of two joints ('" + it->second.first +
+                       "' and '" + name + "'): the joints form a loop, a URDF must be a tree");
+  }
+  // Every link must reach a link without a parent joint; walking up from a
+  // link of a loop comes back to it.
+  for (const auto& start : parent_of) {
+    std::string at = start.first;
+    std::vector<std::string> joints;
+    for (std::size_t n = 0; n <= parent_of.size(); ++n) {
+      const auto it = parent_of.find(at);
+      if (it == parent_of.end()) break;
+      joints.push_back(it->second.first);
+      at = it->second.second;
+      if (at == start.first) {
+        std::string list;
+        for (const std::string& jn : joints) list += (list.empty() ? "'" : ", '") + jn + "'";
+        throw ModelError(src + ": invalid URDF: no root link for link '" + start.first + "': the joints " + list +
+                         " form a loop, a URDF must be a tree");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const UrdfOptions& options) {
   if (xml.find_first_not_of(" \t\r\n") == std::string::npos) throw ModelError(src + ": empty file");
+  checkJointGraph(xml, src);
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string errors;
   {

@@ -1,0 +1,9 @@
+robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+contact:
+  soles:
+    - {name: sole, frame: sole}
+actuators:
+  joints:
+    hip: {mode: velocity}
+initial:
+  joints: {hip: abc}

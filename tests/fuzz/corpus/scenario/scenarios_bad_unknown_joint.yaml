@@ -1,0 +1,7 @@
+robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+contact:
+  soles:
+    - {name: sole, frame: sole}
+actuators:
+  joints:
+    knee: {mode: velocity}

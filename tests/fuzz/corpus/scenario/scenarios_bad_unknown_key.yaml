@@ -1,0 +1,10 @@
+robot: {urdf: ../../../robots/models/paper_pendulum.urdf}
+contact:
+  soles:
+    - {name: sole, frame: sole}
+actuators:
+  joints:
+    hip: {mode: velocity}
+physics:
+  dt: 0.00025
+  dtt: 0.001

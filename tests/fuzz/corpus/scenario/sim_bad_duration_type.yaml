@@ -1,0 +1,2 @@
+robot: {urdf: ../../../robots/models/pendulum_foot.urdf}
+physics: {dt: 0.001, duration: long}

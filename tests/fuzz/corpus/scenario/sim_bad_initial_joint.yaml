@@ -1,0 +1,4 @@
+robot: {urdf: ../../../robots/models/pendulum_foot.urdf}
+physics: {dt: 0.001, duration: 0.1}
+initial:
+  joints: {hip: 0.1}

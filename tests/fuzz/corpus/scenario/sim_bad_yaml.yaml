@@ -1,0 +1,2 @@
+robot: {urdf: x.urdf
+physics: {dt: 0.001, duration: }
