@@ -120,3 +120,8 @@ fulcrum_add_test(test_sim_world_api sim_world_api_test.cpp)
 # Argument checks at the algorithms' entry points and singular articulated inertias (docs/conventions.md).
 fulcrum_add_test(test_engine_checks engine_checks_test.cpp)
 fulcrum_add_test(test_urdf_policy urdf_policy_test.cpp)
+
+# Faults: kills, full disks, numerical edge cases (docs/fuzzing.md, "Faults").
+fulcrum_add_test(test_faults fault_test.cpp)
+add_dependencies(test_faults fulcrum)
+target_compile_definitions(test_faults PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

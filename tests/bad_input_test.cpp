@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -71,6 +73,8 @@ const std::vector<UrdfCase> kUrdfCases = {
     {"missing_limits.urdf", {"shoulder", "limits"}},
     {"cycle.urdf", {"link 'upper'", "'hip'", "'loop'", "loop"}},
     {"cycle_no_root.urdf", {"no root link"}},
+    // A loop apart from the tree: urdfdom parsed it (and leaked it; LeakSanitizer in scripts/sanitize.sh).
+    {"loop_detached.urdf", {"link 'ring_a'", "'a_to_b'", "'b_to_a'", "form a loop"}},
     {"several_roots.urdf", {"two root links", "base", "stray"}},
     {"duplicate_link.urdf", {"link 'arm'", "not unique"}},
     {"duplicate_joint.urdf", {"joint 'shoulder'", "not unique"}},
@@ -296,6 +300,185 @@ TEST(BadUsage, CommandLineErrorsExitTwoWithOneLine) {
     SCOPED_TRACE("fulcrum" + line);
     expectOneLineError(runCli(c.args), 2, "", c.culprits);
   }
+}
+
+// ---------------------------------------------------------------------------
+// Scenarios, logs and checkpoints (tests/data/bad/scenario_*.yaml, log_*.flog,
+// ckpt_*.ckpt; the logs and checkpoints are written by make_bad_logs.py from
+// the fuzz seeds, whose paths are relative to tests/fuzz/assets: the CLI runs
+// there). Each is one line naming the file and the problem, exit 1, and
+// nothing under the output's name.
+
+const std::string kAssets = std::string(FULCRUM_SOURCE_DIR) + "/tests/fuzz/assets";
+
+struct FileCase {
+  std::string file;  // in tests/data/bad
+  std::vector<std::string> culprits;
+};
+std::ostream& operator<<(std::ostream& o, const FileCase& c) { return o << c.file; }
+
+std::string caseName(const std::string& file) {
+  std::string n = file.substr(0, file.find('.'));  // fuzz/x.flog -> fuzz_x
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+const std::vector<FileCase> kScenarioCases = {
+    {"scenario_robot_no_urdf.yaml", {"robot.urdf: missing"}},
+    {"scenario_physics_dt_tiny.yaml", {"physics.dt", "at least 1e-06 s", "1e-08"}},
+    {"scenario_physics_duration_steps.yaml", {"physics.duration", "more than 1e9 steps"}},
+    {"scenario_sensors_key.yaml", {"sensors.gyroscope: unknown key"}},
+    {"scenario_ground_kind.yaml", {"ground.kind", "'wavy'"}},
+    {"scenario_contact_grid.yaml", {"contact.soles[0].grid[0]", "got 1"}},
+    {"scenario_actuators_mode.yaml", {"actuators.joints.knee.mode", "'stepper'"}},
+    {"scenario_commands_joint.yaml", {"commands[0].joint", "'knee' has no actuator"}},
+    {"scenario_initial_limit.yaml", {"initial.joints.knee", "45 is outside the joint limits [-2, 2]"}},
+    {"scenario_initial_nan.yaml", {"initial.joints.knee", "'.nan'"}},
+    {"scenario_controller_sole.yaml", {"controller.balance.support[0].sole", "unknown sole 'toe'"}},
+    {"scenario_motion_limit.yaml", {"motion", "joint 'knee'", "outside the joint limits"}},
+    {"scenario_pushes_link.yaml", {"pushes[0].link", "unknown link 'head'"}},
+    {"scenario_pushes_inf.yaml", {"pushes[0].force[0]", "'.inf'"}},
+    {"scenario_outputs_signal.yaml", {"outputs.signals[1]", "'voltage'"}},
+    {"scenario_metrics_kind.yaml", {"metrics.kind", "'quadruped'"}},
+    {"scenario_top_key.yaml", {"physic: unknown key"}},
+    {"scenario_not_mapping.yaml", {"expected a mapping, got a list"}},
+    {"scenario_empty.yaml", {"scenario file is empty"}},
+    {"scenario_syntax.yaml", {"invalid YAML", "line 4"}},
+    // Found by fuzz_scenario: yaml-cpp's message held the newline it complained about.
+    {"fuzz/scenario_escape_newline.yaml", {"invalid YAML", "unknown escape character: \\n"}},
+};
+
+const std::vector<FileCase> kLogCases = {
+    {"log_empty.flog", {"empty file, not a Fulcrum log"}},
+    {"log_not_a_log.flog", {"not a Fulcrum log"}},
+    {"log_truncated_prefix.flog", {"truncated in the prefix (20 bytes)"}},
+    {"log_truncated_header.flog", {"truncated in the header"}},
+    {"log_truncated_records.flog", {"truncated at record 7 of 40"}},
+    {"log_version.flog", {"log format version 2", "reads version 1"}},
+    {"log_header_not_json.flog", {"corrupt header: not valid JSON"}},
+    {"log_planned_steps_float.flog", {"planned_steps is not an integer (1.5e+300)"}},
+    {"log_start_step_negative.flog", {"start_step = -1 is outside [0, 1000000000]"}},
+    {"log_record_size.flog", {"record_size differs"}},
+    {"log_tampered_hash.flog", {"whole-run hash", "does not match"}},
+    {"log_trailer_count.flog", {"corrupt trailer: it counts 41 records, the file holds 40"}},
+    {"log_nan_wrench.flog", {"corrupt record 5 (step 6): ext.upper.fx = nan is not finite"}},
+    {"log_model_hash.flog", {"model hash mismatch", "0x0123456789abcdef"}},
+    // Found by fuzz_log: replay fed a non-finite recorded wrench to the World (uncaught exception).
+    {"fuzz/log_nan_wrench.flog", {"corrupt record 16 (step 33): ext.upper.tx = nan is not finite"}},
+};
+
+const std::vector<FileCase> kCheckpointCases = {
+    {"ckpt_empty.ckpt", {"not a Fulcrum checkpoint"}},
+    {"ckpt_not_a_checkpoint.ckpt", {"not a Fulcrum checkpoint"}},
+    {"ckpt_truncated.ckpt", {"truncated checkpoint (300 bytes)"}},
+    {"ckpt_version.ckpt", {"checkpoint format version 4"}},
+    {"ckpt_checksum.ckpt", {"checksum mismatch"}},
+    {"ckpt_huge_count.ckpt", {"a count of 4611686018427387904 runs past the end"}},
+    {"ckpt_negative_step.ckpt", {"negative step"}},
+    {"ckpt_nan_q.ckpt", {"q of base position x is not finite"}},
+    {"ckpt_quaternion.ckpt", {"base quaternion norm 2 is not 1"}},
+    {"ckpt_step_beyond.ckpt", {"checkpoint at step 1000000, beyond the scenario's 40 steps"}},
+    {"ckpt_state_hash.ckpt", {"state hash", "the checkpoint says 0x0123456789abcdef"}},
+    {"ckpt_other_model.ckpt", {"checkpoint taken with model hash"}},
+};
+
+bool emptyOrAbsent(const std::string& dir) {
+  return !std::filesystem::exists(dir) || std::filesystem::is_empty(dir);
+}
+
+class BadScenarioFile : public ::testing::TestWithParam<FileCase> {};
+TEST_P(BadScenarioFile, RunIsOneLineAndWritesNothing) {
+  const std::string path = testData("bad/" + GetParam().file);
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  const std::string out = scratchFile("never_run");
+  const std::string name = path.substr(path.rfind('/') + 1);  // scenarios are named by file name
+  expectOneLineError(runCli({"run", path, "--out", out}), 1, name, GetParam().culprits);
+  EXPECT_TRUE(emptyOrAbsent(out));
+}
+INSTANTIATE_TEST_SUITE_P(Fixtures, BadScenarioFile, ::testing::ValuesIn(kScenarioCases),
+                         [](const auto& info) { return caseName(info.param.file); });
+
+class BadLogFile : public ::testing::TestWithParam<FileCase> {};
+TEST_P(BadLogFile, ReplayAndLogCsvAreOneLineAndWriteNothing) {
+  const std::string path = testData("bad/" + GetParam().file);
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  expectOneLineError(runCli({"replay", path}, 120, kAssets), 1, path, GetParam().culprits);
+  // log-csv reads the log only: the defects that replay finds (a wrench, the
+  // model) are not its business; the others are the same line.
+  const std::string csv = scratchFile("never.csv");
+  const CliRun r = runCli({"log-csv", path, "--output", csv}, 120, kAssets);
+  const bool replay_only = GetParam().file.find("wrench") != std::string::npos ||
+                           GetParam().file.find("model_hash") != std::string::npos;
+  if (replay_only) {
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(csv));
+  } else {
+    expectOneLineError(r, 1, path, GetParam().culprits);
+    EXPECT_FALSE(std::filesystem::exists(csv));
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Fixtures, BadLogFile, ::testing::ValuesIn(kLogCases),
+                         [](const auto& info) { return caseName(info.param.file); });
+
+class BadCheckpointFile : public ::testing::TestWithParam<FileCase> {};
+TEST_P(BadCheckpointFile, ResumeIsOneLineAndWritesNothing) {
+  const std::string path = testData("bad/" + GetParam().file);
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  const std::string out = scratchFile("never_resumed");
+  expectOneLineError(runCli({"run", "pendulum.yaml", "--resume", path, "--out", out}, 120, kAssets), 1, path,
+                     GetParam().culprits);
+  EXPECT_TRUE(emptyOrAbsent(out));
+}
+INSTANTIATE_TEST_SUITE_P(Fixtures, BadCheckpointFile, ::testing::ValuesIn(kCheckpointCases),
+                         [](const auto& info) { return caseName(info.param.file); });
+
+// The good counterparts: the seeds the bad files were made from replay and resume.
+TEST(BadCorpus, TheSeedsTheBadFilesComeFromAreGood) {
+  const std::string seeds = std::string(FULCRUM_SOURCE_DIR) + "/tests/fuzz/corpus/";
+  CliRun r = runCli({"replay", seeds + "log/pendulum.flog"}, 120, kAssets);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("identical: 40 steps", 0), 0u) << r.out;
+  const std::string out = scratchFile("resumed");
+  r = runCli({"run", "pendulum.yaml", "--resume", seeds + "checkpoint/pendulum_20.ckpt", "--out", out, "--quiet"}, 120,
+             kAssets);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/run.flog"));
+}
+
+// A log larger than the reader's limit (16 GiB; a sparse file, no disk used)
+// is refused before anything is read.
+TEST(BadCorpus, OversizedLogIsRefusedUnread) {
+  const std::string path = scratchFile("huge.flog");
+  {
+    std::ofstream(path, std::ios::binary) << "FULCRLOG";
+  }
+  std::error_code ec;
+  std::filesystem::resize_file(path, (17ULL << 30), ec);
+  if (ec) GTEST_SKIP() << "cannot make a sparse 17 GiB file here: " << ec.message();
+  expectOneLineError(runCli({"replay", path}), 1, path, {"larger than the reader's limit of 17179869184 bytes"});
+  std::filesystem::remove(path);
+}
+
+// Every file of tests/data/bad (and bad/fuzz) is one of the cases above, so
+// a new bad input cannot be added without saying what its error must name.
+TEST(BadCorpus, EveryFileIsACase) {
+  std::set<std::string> known;
+  for (const auto& c : kUrdfCases) known.insert(c.file);
+  for (const auto& c : kInputCases) known.insert(c.file);
+  for (const auto& c : kScenarioCases) known.insert(c.file);
+  for (const auto& c : kLogCases) known.insert(c.file);
+  for (const auto& c : kCheckpointCases) known.insert(c.file);
+  const std::filesystem::path dir = testData("bad");
+  int files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = std::filesystem::relative(e.path(), dir).string();
+    if (rel == "make_bad_logs.py" || rel == "README.md") continue;
+    ++files;
+    EXPECT_TRUE(known.count(rel)) << rel << " is in tests/data/bad but not a case of tests/bad_input_test.cpp";
+  }
+  EXPECT_GE(files, 100);
 }
 
 }  // namespace

@@ -78,9 +78,10 @@ inline std::string readWhole(const std::string& path) {
 
 // Runs FULCRUM_CLI with the arguments (stdin from /dev/null, killed after
 // `timeout_s` seconds so a hang fails the test instead of blocking it).
-inline CliRun runCli(const std::vector<std::string>& args, int timeout_s = 120) {
+// With `cwd`, it runs in that folder.
+inline CliRun runCli(const std::vector<std::string>& args, int timeout_s = 120, const std::string& cwd = "") {
   const std::string err_path = scratchFile("stderr.txt");
-  std::string cmd = "timeout -s KILL " + std::to_string(timeout_s) + " " + shellQuote(FULCRUM_CLI);
+  std::string cmd = (cwd.empty() ? std::string() : "cd " + shellQuote(cwd) + " && ") + "timeout -s KILL " + std::to_string(timeout_s) + " " + shellQuote(FULCRUM_CLI);
   for (const std::string& a : args) cmd += " " + shellQuote(a);
   cmd += " </dev/null 2>" + shellQuote(err_path);
   CliRun r;

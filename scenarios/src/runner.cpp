@@ -162,8 +162,17 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   }
 
   // Initial state (names checked against the model).
-  for (const auto& [name, value] : s.q0)
-    if (model.jointIndex(name) < 0) fail(s, "initial.joints." + name, unknownJoint(name, model));
+  for (const auto& [name, value] : s.q0) {
+    const int j = model.jointIndex(name);
+    if (j < 0) fail(s, "initial.joints." + name, unknownJoint(name, model));
+    // At a limit is a pose; beyond it is a typo (degrees for radians, say):
+    // the simulator has no joint stops to bring it back.
+    const JointLimits& L = model.limits[j];
+    if (value < L.lower || value > L.upper)
+      fail(s, "initial.joints." + name,
+           formatNumber(value) + " is outside the joint limits [" + formatNumber(L.lower) + ", " +
+               formatNumber(L.upper) + "] of the URDF");
+  }
   for (const auto& [name, value] : s.v0)
     if (model.jointIndex(name) < 0) fail(s, "initial.velocities." + name, unknownJoint(name, model));
   BaseSpec base = s.base.value_or(BaseSpec{});

@@ -759,7 +759,11 @@ Checkpoint decodeCheckpoint(const std::string& bytes, const std::string& source)
   const std::size_t body = at;
   const std::uint64_t sum = u64();
   if (at != S) fail("corrupt checkpoint: " + std::to_string(S - at) + " bytes after the end");
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // fuzzers reach past the checksum (docs/fuzzing.md)
   if (sum != fnv1a(b, body)) fail("corrupt checkpoint: checksum mismatch");
+#else
+  (void)sum;
+#endif
   if (s.step < 0) fail("corrupt checkpoint: negative step");
   return c;
 }
