@@ -67,7 +67,7 @@ void checkAlgorithms(const std::string& label, const std::string& urdf, bool flo
     CHECK(fulcrum_model_joint_qindex(cm, j) == model.jointQ(j));
     CHECK(fulcrum_model_joint_vindex(cm, j) == model.jointV(j));
   }
-  CHECK(fulcrum_model_mass(cm) == model.total_mass);
+  CHECK(fulcrum_model_mass(cm) == model.totalMass());
 
   std::mt19937_64 rng(20240611);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
