@@ -35,7 +35,10 @@ inline std::atomic<bool> counting{false};
 #endif
 
 #if defined(FULCRUM_ALLOC_HOOKS)
-#include <sanitizer/allocator_interface.h>
+#include <cstddef>
+// From <sanitizer/allocator_interface.h> (clang ships the header, GCC only the runtime).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                        void (*free_hook)(const volatile void*));
 
 namespace fulcrum::test::alloc {
 inline void onMalloc(const volatile void*, std::size_t) {

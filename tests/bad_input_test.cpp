@@ -75,6 +75,8 @@ const std::vector<UrdfCase> kUrdfCases = {
     {"cycle_no_root.urdf", {"no root link"}},
     // A loop apart from the tree: urdfdom parsed it (and leaked it; LeakSanitizer in scripts/sanitize.sh).
     {"loop_detached.urdf", {"link 'ring_a'", "'a_to_b'", "'b_to_a'", "form a loop"}},
+    // Found by fuzz_urdf: a joint name with a newline (&#10; or a raw one) made a two-line error.
+    {"fuzz/urdf_name_newline.urdf", {"joint 'sli\\n", "zero-length axis"}},
     {"several_roots.urdf", {"two root links", "base", "stray"}},
     {"duplicate_link.urdf", {"link 'arm'", "not unique"}},
     {"duplicate_joint.urdf", {"joint 'shoulder'", "not unique"}},
@@ -347,6 +349,8 @@ const std::vector<FileCase> kScenarioCases = {
     {"scenario_syntax.yaml", {"invalid YAML", "line 4"}},
     // Found by fuzz_scenario: yaml-cpp's message held the newline it complained about.
     {"fuzz/scenario_escape_newline.yaml", {"invalid YAML", "unknown escape character: \\n"}},
+    // Found by fuzz_scenario: a NUL in the model path broke the message into two lines.
+    {"fuzz/scenario_nul_in_path.yaml", {"robot.urdf", "paper_pe", "ndulum.urdf: cannot open URDF file: no such file"}},
 };
 
 const std::vector<FileCase> kLogCases = {

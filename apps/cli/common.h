@@ -20,7 +20,7 @@ inline constexpr int kExitBadUsage = 2;  // the command line is wrong
 // A bad file or bad content. what() is one line that starts with the file path.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(escapeControlCharacters(what)) {}
 };
 
 // A bad command line that the option parser could not catch.

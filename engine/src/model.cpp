@@ -33,6 +33,21 @@ bool finite(const Transform& X) { return X.R.allFinite() && X.p.allFinite(); }
 
 }  // namespace
 
+std::string escapeControlCharacters(const std::string& s) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) out.append("\\x").append(1, hex[c >> 4]).append(1, hex[c & 15]);
+    else out += ch;
+  }
+  return out;
+}
+
 void Model::updateDerived() {
   Model& m = *this;
   m.inertia_matrix.v_.clear();

@@ -20,29 +20,13 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Control characters of a message as escapes (\n, \t, \xNN): keys, values
-// and yaml-cpp's own messages may hold them, the error must stay one line.
-std::string printable(const std::string& s) {
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '\n') out += "\\n";
-    else if (c == '\r') out += "\\r";
-    else if (c == '\t') out += "\\t";
-    else if (c < 0x20 || c == 0x7f) out.append("\\x").append(1, hex[c >> 4]).append(1, hex[c & 15]);
-    else out += ch;
-  }
-  return out;
-}
-
 struct Ctx {
   std::string source;
 
   [[noreturn]] void fail(const std::string& key, const std::string& msg, const YAML::Node& n = YAML::Node()) const {
     std::string s = source + ": " + (key.empty() ? "" : key + ": ") + msg;
     if (n.Mark().line >= 0) s += " (line " + std::to_string(n.Mark().line + 1) + ")";
-    throw ScenarioError(printable(s));
+    throw ScenarioError(s);
   }
 };
 

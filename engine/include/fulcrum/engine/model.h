@@ -24,10 +24,16 @@
 
 namespace fulcrum {
 
-// Thrown for any invalid model description. what() names the offending item.
+// The text with its control characters escaped (\n, \r, \t, \xNN): names
+// and values quoted in an error message may hold them (an XML `&#10;`, a YAML
+// escape, a NUL in a path), and every Fulcrum error is one line.
+std::string escapeControlCharacters(const std::string& text);
+
+// Thrown for any invalid model description. what() names the offending item
+// (one line: control characters are escaped).
 class ModelError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ModelError(const std::string& what) : std::runtime_error(escapeControlCharacters(what)) {}
 };
 
 enum class JointType : unsigned char { Fixed, Revolute, Continuous, Prismatic, Free };

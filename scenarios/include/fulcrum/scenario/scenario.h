@@ -33,9 +33,10 @@
 namespace fulcrum::scenario {
 
 // A bad scenario file or content; what() is one line that starts with the file.
+// One line: control characters are escaped (fulcrum::escapeControlCharacters).
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScenarioError(const std::string& what) : std::runtime_error(escapeControlCharacters(what)) {}
 };
 
 // ---- the one rule set (docs/scenarios.md, "Rules for every value") ----------

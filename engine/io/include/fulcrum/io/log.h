@@ -24,7 +24,7 @@ namespace fulcrum::sim {
 // starts with the file path ("run.flog: truncated at record 12 of 400").
 class LogError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit LogError(const std::string& what) : std::runtime_error(escapeControlCharacters(what)) {}
 };
 
 inline constexpr std::uint32_t kLogFormatVersion = 1;
