@@ -6,7 +6,8 @@
 #   scripts/fuzz.sh --seeds                    rewrite the seed corpora from the repository's files
 #
 # New inputs go to a scratch folder; --merge folds the ones that add coverage
-# into tests/fuzz/corpus/<target>/ (libFuzzer -merge=1). A crash, a leak, a
+# into tests/fuzz/corpus/<target>/ (libFuzzer -merge=1) for a longer local
+# campaign (only the seeds are committed). A crash, a leak, a
 # sanitizer report or a broken invariant stops the run with status 1 and
 # leaves the input in build-fuzz/findings/<target>/. The last line per target
 # is a summary: seconds, executions, coverage, features, corpus size.

@@ -207,6 +207,20 @@ TEST(Faults, FullDiskWhileWritingACheckpointOrCsv) {
   EXPECT_NE(err[0].find("File too large"), std::string::npos) << err[0];
   EXPECT_FALSE(fs::exists(csv));
 
+  // `dynamics --output` (and `bode --plot`) use the same atomic writer.
+  const std::string json_out = scratchFile("full.json");
+  c = spawn({"dynamics", testData("cli/pendulum.urdf"), "--input", testData("cli/good_states.json"), "--output",
+             json_out},
+            1000);  // the output is larger; stderr (a file too) is not
+  st = waitFor(c);
+  ASSERT_TRUE(WIFEXITED(st));
+  EXPECT_EQ(WEXITSTATUS(st), 1);
+  err = lines(readWhole(c.err));
+  ASSERT_EQ(err.size(), 1u) << readWhole(c.err);
+  EXPECT_NE(err[0].find(json_out + ": cannot write output file"), std::string::npos) << err[0];
+  EXPECT_NE(err[0].find("File too large"), std::string::npos) << err[0];
+  EXPECT_FALSE(fs::exists(json_out));
+
   // The checkpoint: the log fits under the limit only when it is not written,
   // so write the checkpoint through the library in a child with the limit.
   scenario::Runner run(scenario::loadScenario(kScenario));

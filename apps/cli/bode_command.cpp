@@ -38,23 +38,7 @@ std::vector<double> parseFreqs(const std::string& text) {
   return f;
 }
 
-// Writes text to path atomically (temporary file, then rename).
-void writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write file");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(path + ": cannot rename the finished file into place");
-  }
-}
+void writeAtomically(const std::string& path, const std::string& text) { writeOutputFile(path, text); }
 
 struct MeasuredCurves {
   std::vector<control::MeasuredTorqueResponse> one, two;  // empty: not measured

@@ -56,15 +56,7 @@ void writeOutput(const std::string& text, const std::string& path) {
     if (!std::cout) throw InputError("(standard output): write failed");
     return;
   }
-  errno = 0;
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    const int err = errno;
-    throw InputError(path + ": cannot write output file: " + (err ? std::strerror(err) : "open failed"));
-  }
-  out << text;
-  out.close();
-  if (!out) throw InputError(path + ": cannot write output file: write failed");
+  writeOutputFile(path, text);
 }
 
 ojson infoJson(const Model& m, const ModelSummary& s, const std::vector<std::string>& warnings) {

@@ -131,4 +131,14 @@ std::string inertiaFlags(const InertiaPolicy& p) {
   return s;
 }
 
+void writeOutputFile(const std::string& path, const std::string& text) {
+  try {
+    sim::writeFileAtomic(path, text);
+  } catch (const sim::LogError& e) {
+    std::string why = e.what();
+    if (why.rfind(path + ": ", 0) == 0) why = why.substr(path.size() + 2);
+    throw InputError(path + ": cannot write output file: " + why);
+  }
+}
+
 }  // namespace fulcrum::cli

@@ -223,7 +223,7 @@ int logCsv(const LogCsvOptions& opt) {
     std::cout.flush();
     if (!std::cout) throw InputError("(standard output): write failed");
   } else {
-    writeFileAtomic(opt.output, out);
+    writeOutputFile(opt.output, out);
   }
   if (!log.completed())
     std::cerr << "fulcrum: warning: " << log.path() << ": the run stopped early after " << log.numRecords()
