@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,8 +79,10 @@ inline std::string readWhole(const std::string& path) {
 
 // Runs FULCRUM_CLI with the arguments (stdin from /dev/null, killed after
 // `timeout_s` seconds so a hang fails the test instead of blocking it).
-// With `cwd`, it runs in that folder.
+// With `cwd`, it runs in that folder. $FULCRUM_TEST_TIME_SCALE (an integer,
+// default 1) multiplies the timeout: the sanitizer build runs it 5x longer.
 inline CliRun runCli(const std::vector<std::string>& args, int timeout_s = 120, const std::string& cwd = "") {
+  if (const char* s = std::getenv("FULCRUM_TEST_TIME_SCALE"); s && std::atoi(s) > 1) timeout_s *= std::atoi(s);
   const std::string err_path = scratchFile("stderr.txt");
   std::string cmd = (cwd.empty() ? std::string() : "cd " + shellQuote(cwd) + " && ") + "timeout -s KILL " + std::to_string(timeout_s) + " " + shellQuote(FULCRUM_CLI);
   for (const std::string& a : args) cmd += " " + shellQuote(a);

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -109,7 +110,7 @@ bool sameOutput(const std::string& name, const std::string& a, const std::string
   return name == "summary.json" ? withoutWallTime(a) == withoutWallTime(b) : a == b;
 }
 
-// Killing `fulcrum run` with SIGKILL at 20 random moments of a run that
+// Killing `fulcrum run` with SIGKILL at 20 random moments of runs that
 // rewrites the outputs of an earlier (shorter) run in the same folder: every
 // file under a final name is the earlier run's or the new run's, complete;
 // temporary files may stay behind, never under a final name.
@@ -119,7 +120,7 @@ TEST(Faults, KilledRunLeavesOldOrCompleteOutputs) {
   Child c = spawn({"run", kScenario, "--out", ref_old, "--quiet", "--duration", "0.5"});
   ASSERT_EQ(waitFor(c), 0) << readWhole(c.err);
   const auto t0 = std::chrono::steady_clock::now();
-  c = spawn({"run", kScenario, "--out", ref_new, "--quiet", "--duration", "10"});
+  c = spawn({"run", kScenario, "--out", ref_new, "--quiet", "--duration", "5"});
   ASSERT_EQ(waitFor(c), 0) << readWhole(c.err);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto old_files = filesIn(ref_old), new_files = filesIn(ref_new);
@@ -127,41 +128,51 @@ TEST(Faults, KilledRunLeavesOldOrCompleteOutputs) {
   ASSERT_EQ(old_files.size(), new_files.size());
 
   std::mt19937 rng(20261217);
-  std::uniform_real_distribution<double> when(0.0, 1.1 * wall);
-  int killed_mid_run = 0, log_old = 0, log_new = 0;
-  for (int k = 0; k < 20; ++k) {
-    const std::string dir = scratchFile("kill_" + std::to_string(k));
+  // Kill moments uniform in [0, upper]; a run that ended before its kill does
+  // not count, and `upper` shrinks to how long it took (the machine's load
+  // changes the wall time), until 20 kills have landed while it ran.
+  double upper = 1.1 * wall;
+  int killed_mid_run = 0, attempts = 0, log_old = 0, log_new = 0;
+  while (killed_mid_run < 20 && attempts < 80) {
+    ++attempts;
+    const std::string dir = scratchFile("kill_" + std::to_string(attempts));
     fs::create_directories(dir);
     for (const auto& [name, bytes] : old_files) std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
-    const double delay = when(rng);
-    c = spawn({"run", kScenario, "--out", dir, "--quiet", "--duration", "10"});
+    const double delay = std::uniform_real_distribution<double>(0.0, upper)(rng);
+    const auto start = std::chrono::steady_clock::now();
+    c = spawn({"run", kScenario, "--out", dir, "--quiet", "--duration", "5"});
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-    ::kill(c.pid, SIGKILL);
-    const int st = waitFor(c);
-    if (WIFSIGNALED(st)) ++killed_mid_run;
+    int st = 0;
+    const bool ended = ::waitpid(c.pid, &st, WNOHANG) == c.pid;
+    if (ended) {
+      upper = std::min(upper, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    } else {
+      ::kill(c.pid, SIGKILL);
+      st = waitFor(c);
+      if (WIFSIGNALED(st)) ++killed_mid_run;
+    }
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
       const auto o = old_files.find(name);
       if (o == old_files.end()) {
         // Not a final name: must be a temporary file, not an output.
-        EXPECT_NE(name.find(".tmp"), std::string::npos) << "kill " << k << " after " << delay << " s: stray " << name;
+        EXPECT_NE(name.find(".tmp"), std::string::npos) << "kill after " << delay << " s: stray " << name;
         continue;
       }
       const std::string bytes = readWhole(e.path().string());
-      if (name == "run.flog") ++(bytes == o->second ? log_old : log_new);
+      if (name == "run.flog" && !ended) ++(bytes == o->second ? log_old : log_new);
       EXPECT_TRUE(sameOutput(name, bytes, o->second) || sameOutput(name, bytes, new_files.at(name)))
-          << "kill " << k << " after " << delay << " s: " << name << " is neither the old nor the new output ("
-          << bytes.size() << " bytes)";
+          << "kill after " << delay << " s: " << name << " is neither the old nor the new output (" << bytes.size()
+          << " bytes)";
     }
     // Every output is still there (old or new): a kill never removes one.
     for (const auto& [name, bytes] : old_files) EXPECT_TRUE(fs::exists(dir + "/" + name)) << name;
     // A log under its final name reads as complete.
-    EXPECT_NO_THROW(LogReader(dir + "/run.flog")) << "kill " << k;
+    EXPECT_NO_THROW(LogReader(dir + "/run.flog"));
   }
-  // Most kills landed while it ran (the rest after it finished).
-  EXPECT_GE(killed_mid_run, 10) << "the run took " << wall << " s";
-  std::cout << "20 kills in [0, " << 1.1 * wall << "] s: " << killed_mid_run << " while running; run.flog left old "
-            << log_old << ", new " << log_new << "\n";
+  EXPECT_EQ(killed_mid_run, 20) << "in " << attempts << " attempts; the run took " << wall << " s";
+  std::cout << killed_mid_run << " kills while running (" << attempts << " attempts, moments in [0, " << upper
+            << "] s at the end): run.flog left old " << log_old << ", new " << log_new << "\n";
 }
 
 std::vector<std::string> lines(const std::string& s) {
