@@ -31,6 +31,21 @@ std::string num(double x) { return formatNumber(x); }
 
 bool finite(const Transform& X) { return X.R.allFinite() && X.p.allFinite(); }
 
+// The checks of a joint's placement and axis, shared by the builder and the
+// Model's setters; `what` names the joint in the message.
+void checkPlacement(const Transform& X, const std::string& what) {
+  if (!finite(X)) throw ModelError(what + ": origin is not finite");
+  if (X.p.stableNorm() > 1e6) throw ModelError(what + ": absurd origin offset " + num(X.p.stableNorm()) + " m");
+  const Mat3 RtR = X.R.transpose() * X.R;
+  if ((RtR - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || X.R.determinant() < 0.0)
+    throw ModelError(what + ": origin rotation is not a rotation matrix");
+}
+
+void checkAxis(const Vec3& a, const std::string& what) {
+  if (!a.allFinite()) throw ModelError(what + ": axis is not finite");
+  if (a.norm() < 1e-9) throw ModelError(what + ": zero-length axis");
+}
+
 }  // namespace
 
 std::string escapeControlCharacters(const std::string& s) {
@@ -90,9 +105,7 @@ void Model::setBodyInertia(int body, const Inertia& I) {
 void Model::setJointPlacement(int body, const Transform& X) {
   checkBody(body, "setJointPlacement");
   const std::string what = "model '" + name + "': joint placement of body '" + body_names[body] + "'";
-  if (!X.R.allFinite() || !X.p.allFinite()) throw ModelError(what + ": not finite");
-  if ((X.R.transpose() * X.R - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || X.R.determinant() < 0.0)
-    throw ModelError(what + ": not a rotation");
+  checkPlacement(X, what);
   if (jtype[body] == JointType::Free && !(X.R == Mat3::Identity() && X.p == Vec3::Zero()))
     throw ModelError(what + ": the free-flyer's joint frame is the world frame");
   Xtree.v_[body] = X;
@@ -103,8 +116,7 @@ void Model::setJointAxis(int body, const Vec3& a) {
   checkBody(body, "setJointAxis");
   const std::string what = "model '" + name + "': joint axis of body '" + body_names[body] + "'";
   if (jtype[body] == JointType::Free) throw ModelError(what + ": the free-flyer has no axis");
-  if (!a.allFinite()) throw ModelError(what + ": not finite");
-  if (a.norm() < 1e-9) throw ModelError(what + ": zero-length axis");
+  checkAxis(a, what);
   axis.v_[body] = a.normalized();
   updateDerived();
 }
@@ -375,14 +387,9 @@ Model ModelBuilder::build(std::vector<std::string>* warnings) const {
     if (l.parent < 0) continue;
     const JointSpec& j = l.joint;
     const std::string jn = "joint '" + j.name + "'";
-    if (!finite(j.placement)) throw ModelError(jn + ": origin is not finite");
-    if (j.placement.p.stableNorm() > 1e6) throw ModelError(jn + ": absurd origin offset " + num(j.placement.p.stableNorm()) + " m");
-    const Mat3 RtR = j.placement.R.transpose() * j.placement.R;
-    if ((RtR - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 || j.placement.R.determinant() < 0.0)
-      throw ModelError(jn + ": origin rotation is not a rotation matrix");
+    checkPlacement(j.placement, jn);
     if (j.type != JointType::Fixed) {
-      if (!j.axis.allFinite()) throw ModelError(jn + ": axis is not finite");
-      if (j.axis.norm() < 1e-9) throw ModelError(jn + ": zero-length axis");
+      checkAxis(j.axis, jn);
       if (std::isnan(j.limits.lower) || std::isnan(j.limits.upper) || std::isnan(j.limits.velocity) ||
           std::isnan(j.limits.effort))
         throw ModelError(jn + ": limit is NaN");
