@@ -78,13 +78,7 @@ LoadedModel loadModel(const std::string& path, bool floating, const ModelLoadOpt
   if (xml.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path + ": URDF file is empty");
   try {
-    robots::UrdfOptions o;
-    o.floating = floating;
-    o.strict_inertia = load.strict_inertia;
-    o.balance_inertia = load.balance_inertia;
-    o.weld_massless = load.weld_massless;
-    o.massless_armature = load.massless_armature;
-    robots::UrdfResult r = robots::loadUrdfString(xml, path, o);
+    robots::UrdfResult r = robots::loadUrdfString(xml, path, robots::UrdfOptions::with(floating, load));
     return LoadedModel{std::move(r.model), std::move(r.warnings)};
   } catch (const ModelError& e) {
     std::string msg = oneLine(e.what());
@@ -110,15 +104,6 @@ void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o) {
             return std::string();
           },
           "X >= 0"));
-}
-
-InertiaPolicy inertiaPolicy(const ModelLoadOptions& o) {
-  InertiaPolicy p;
-  p.strict_inertia = o.strict_inertia;
-  p.balance_inertia = o.balance_inertia;
-  p.weld_massless = o.weld_massless;
-  p.massless_armature = o.massless_armature;
-  return p;
 }
 
 std::string inertiaFlags(const InertiaPolicy& p) {

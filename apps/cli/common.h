@@ -36,18 +36,11 @@ std::string readFile(const std::string& path, const std::string& what);
 
 // The loader's inertia policy (docs/conventions.md, "Inertia policy"), set by
 // --strict-inertia, --balance-inertia, --weld-massless, --massless-armature X.
-struct ModelLoadOptions {
-  bool strict_inertia = false;
-  bool balance_inertia = false;
-  bool weld_massless = false;
-  double massless_armature = 0.0;
-};
+using ModelLoadOptions = InertiaPolicy;
 
 // Adds --strict-inertia, --balance-inertia, --weld-massless and
 // --massless-armature X to a command that loads a URDF.
 void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o);
-// The policy the flags ask for.
-InertiaPolicy inertiaPolicy(const ModelLoadOptions& o);
 // The flags that give a policy, as one would type them ("" for the default).
 std::string inertiaFlags(const InertiaPolicy& p);
 

@@ -71,7 +71,7 @@ int RunCommand::run() const {
   try {
     scenario::ScenarioSpec spec = scenario::loadScenario(scenario_);
     if (duration_ > 0) scenario::setDuration(spec, duration_);
-    spec.inertia_policy = inertiaPolicy(load_);
+    spec.inertia_policy = load_;
     scenario::RunOptions opt;
     opt.out_dir = out_.empty() ? (std::filesystem::path("out") / spec.name).string() : out_;
     opt.quiet = quiet_;

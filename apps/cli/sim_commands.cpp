@@ -60,7 +60,7 @@ int replay(const LogReader& log, const ModelLoadOptions& load) {
   // under the recorded inertia policy: flags that ask for another are refused.
   const std::unique_ptr<scenario::Runner> runner = scenario::makeReplayRunner(log.header(), log.path());
   scenario::Runner& run = *runner;
-  const std::string asked = inertiaFlags(inertiaPolicy(load));
+  const std::string asked = inertiaFlags(load);
   const std::string recorded = inertiaFlags(run.spec().inertia_policy);
   if (!asked.empty() && asked != recorded)
     throw UsageError("replay " + log.path() + ": the log was recorded with " +

@@ -223,12 +223,7 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
     throw ModelError(src + ": " + w);
   }
   addSubtree(b, *root, src, out);
-  InertiaPolicy policy;
-  policy.strict_inertia = options.strict_inertia;
-  policy.balance_inertia = options.balance_inertia;
-  policy.weld_massless = options.weld_massless;
-  policy.massless_armature = options.massless_armature;
-  b.setInertiaPolicy(policy);
+  b.setInertiaPolicy(options.inertiaPolicy());
   try {
     std::vector<std::string> warnings;
     out.model = b.build(&warnings);

@@ -110,13 +110,8 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   }
   Model model;
   try {
-    robots::UrdfOptions o;
-    o.floating = s.floating;
-    o.strict_inertia = s.inertia_policy.strict_inertia;
-    o.balance_inertia = s.inertia_policy.balance_inertia;
-    o.weld_massless = s.inertia_policy.weld_massless;
-    o.massless_armature = s.inertia_policy.massless_armature;
-    robots::UrdfResult loaded = robots::loadUrdfString(urdf_, s.model_path, o);
+    robots::UrdfResult loaded =
+        robots::loadUrdfString(urdf_, s.model_path, robots::UrdfOptions::with(s.floating, s.inertia_policy));
     model = std::move(loaded.model);
     model_warnings_ = std::move(loaded.warnings);
   } catch (const ModelError& e) {

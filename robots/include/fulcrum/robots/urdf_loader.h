@@ -22,6 +22,12 @@ struct UrdfOptions {
   bool balance_inertia = false;    // triangle violations: principal moments -> their mean (MuJoCo)
   bool weld_massless = false;      // joints that move no inertia are welded (fixed)
   double massless_armature = 0.0;  // > 0: such joints get this armature instead
+
+  // The same four fields as the engine's InertiaPolicy, both ways.
+  InertiaPolicy inertiaPolicy() const { return {strict_inertia, balance_inertia, weld_massless, massless_armature}; }
+  static UrdfOptions with(bool floating, const InertiaPolicy& p) {
+    return {floating, p.strict_inertia, p.balance_inertia, p.weld_massless, p.massless_armature};
+  }
 };
 
 struct UrdfResult {
