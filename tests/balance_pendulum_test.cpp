@@ -11,6 +11,7 @@
 #include "fulcrum/sim/world.h"
 #include "fulcrum/engine/centroidal.h"
 #include "fulcrum/engine/kinematics.h"
+#include "fulcrum/engine/rnea.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "test_util.h"
 
@@ -108,9 +109,9 @@ std::function<void(long)> push(sim::World& w, long k0, long steps, double fx) {
   return [&w, top, k0, steps, fx](long k) {
     if (k < k0 || k >= k0 + steps) return;
     const Frame& F = w.model().frames[top];
-    const Vec3 p = (w.data().oMi[F.body] * F.placement).p;
+    const Vec3 lever = w.data().oMi[F.body].R * F.placement.p;  // top - body origin
     const Vec3 f(fx, 0.0, 0.0);
-    w.applyExternalWrench(F.body, Force(p.cross(f), f));
+    w.applyExternalWrench(F.body, forceAtOffset(lever, f));
   };
 }
 

@@ -449,12 +449,13 @@ TEST(ScenarioMetrics, PushAtALinkOffsetActsAtThatPoint) {
   const std::string out = scratchFile("hover");
   runScenario(kData + "pendulum_hover.yaml", out);
   const fulcrum::sim::LogReader log(out + "/run.flog");
-  // First step: the upper link's CoM is at (0, 0, 0.5 + 0.12 + 0.2) in the world;
-  // a force (1, 0, 27.468) there has the moment p x f = (0, 0.82, 0) about the origin.
+  // First step: the upper link's CoM is at (0, 0, 0.5 + 0.12 + 0.2) in the world,
+  // 0.2 above the link's origin; the recorded wrench is about the link origin
+  // (world axes), so a force (1, 0, 27.468) there has the moment (0, 0.2, 0).
   const int ty = log.layout().index("ext.upper.ty"), fx = log.layout().index("ext.upper.fx"),
             fz = log.layout().index("ext.upper.fz"), tx = log.layout().index("ext.upper.tx");
   ASSERT_GE(ty, 0);
-  EXPECT_NEAR(log.f64(0, ty), 0.82, 1e-12);
+  EXPECT_NEAR(log.f64(0, ty), 0.2, 1e-12);
   EXPECT_NEAR(log.f64(0, tx), 0.0, 1e-12);
   EXPECT_EQ(log.f64(0, fx), 1.0);
   EXPECT_EQ(log.f64(0, fz), 27.468);

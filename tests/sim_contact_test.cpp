@@ -244,7 +244,8 @@ void checkDrop(sim::Integrator integrator) {
       const Vec3 pw = X.actPoint(s);
       const double depth = -pw.z();
       if (depth <= 0.0) continue;
-      const double vz = (V.lin() + V.ang().cross(pw)).z();
+      // V is about data.origin, the box's own origin (body 0): the lever is R s.
+      const double vz = (V.lin() + V.ang().cross(Vec3(X.R * s))).z();
       const double raw = cp.stiffness * depth - cp.damping * vz;
       if (raw < 0.0) ++pulling_cases;
       if (raw > 0.0) {

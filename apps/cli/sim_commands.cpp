@@ -112,19 +112,24 @@ int replay(const LogReader& log, const ModelLoadOptions& load) {
   std::vector<unsigned char> rec(layout.recordBytes());
   const std::size_t nf = layout.size();
 
-  for (long i = 0; i < log.numRecords(); ++i) {
-    const long step = log.firstStep() + i;
+  // The recorded inputs are fed back to the World, and a run only ever applies
+  // finite wrenches: every record is checked before the first step, so a
+  // corrupt input is reported as such, not as the divergence it would cause.
+  for (long i = 0; i < log.numRecords(); ++i)
     for (std::size_t e = 0; e < ext_field.size(); ++e)
       for (int c = 0; c < 6; ++c) {
         const double x = log.f64(i, ext_field[e] + c);
-        // The recorded input is fed back to the World: a run only ever
-        // applies finite wrenches.
         if (!std::isfinite(x))
-          throw InputError(log.path() + ": corrupt record " + std::to_string(i) + " (step " + std::to_string(step) +
-                           "): " + layout.fields()[static_cast<std::size_t>(ext_field[e] + c)].name + " = " +
-                           shortest(x) + " is not finite");
-        ext[e].m[c] = x;
+          throw InputError(log.path() + ": corrupt record " + std::to_string(i) + " (step " +
+                           std::to_string(log.firstStep() + i) + "): " +
+                           layout.fields()[static_cast<std::size_t>(ext_field[e] + c)].name + " = " + shortest(x) +
+                           " is not finite");
       }
+
+  for (long i = 0; i < log.numRecords(); ++i) {
+    const long step = log.firstStep() + i;
+    for (std::size_t e = 0; e < ext_field.size(); ++e)
+      for (int c = 0; c < 6; ++c) ext[e].m[c] = log.f64(i, ext_field[e] + c);
     if (run.step(ext) != StepStatus::Ok) {
       std::cout << "differs at step " << step << " (t = " << shortest(world.state().t + world.config().dt)
                 << " s): the replay diverged (" << oneLine(run.lastError()) << "), the log did not\n";

@@ -336,8 +336,11 @@ MujocoResult evaluateMujoco(const Model& fm, const StateMap& map, MujocoModel& m
       if (id < 0) throw std::runtime_error("no MuJoCo body '" + fm.body_names[b] + "'");
       const Force& F = (*fext)[b];
       const Vec3 f = F.lin();
-      const Vec3 p(d->xipos[3 * id], d->xipos[3 * id + 1], d->xipos[3 * id + 2]);
-      const Vec3 n = F.ang() - p.cross(f);  // couple about the CoM
+      // Fulcrum's fext is about the body origin (MuJoCo's xpos, the same link
+      // frame); MuJoCo's xfrc_applied couple is about the CoM (xipos).
+      const Vec3 c(d->xipos[3 * id] - d->xpos[3 * id], d->xipos[3 * id + 1] - d->xpos[3 * id + 1],
+                   d->xipos[3 * id + 2] - d->xpos[3 * id + 2]);
+      const Vec3 n = F.ang() - c.cross(f);  // couple about the CoM
       for (int k = 0; k < 3; ++k) {
         d->xfrc_applied[6 * id + k] += f[k];
         d->xfrc_applied[6 * id + 3 + k] += n[k];

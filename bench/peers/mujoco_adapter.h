@@ -139,7 +139,7 @@ struct MujocoResult {
 
 // tau: Fulcrum generalized force (for a floating base its first 6 entries are
 // ignored, as in Fulcrum's aba: the free joint is passive). fext: one spatial
-// force per Fulcrum body (world coordinates about the world origin), applied
+// force per Fulcrum body (world axes about the body origin), applied
 // to the MuJoCo body named model.body_names[b] as xfrc_applied at its xipos.
 MujocoResult evaluateMujoco(const Model& fm, const StateMap& map, MujocoModel& mj, const VecX& q,
                             const VecX& v, const VecX& tau, const std::vector<Force>* fext,

@@ -25,6 +25,23 @@ const VecX& abaPasses23(const Model& m, Data& d, const VecX& v, const VecX& tau)
 }
 }  // namespace
 
+namespace {
+// Pass-1 dynamics of body i once its pose and velocity are known: world
+// inertia (articulated inertia seed), velocity-product term c = v x vJ, bias
+// force pA = v x* (I v) - fext. Returns the body's momentum I v.
+inline Force abaBodyStep(const Model& m, Data& d, int i, const Motion& vJ, const std::vector<Force>* fext) {
+  SpatialInertia Y;
+  detail::worldInertia(m, d, i, Y);
+  d.IA[i] = Y.matrix();
+  d.Dsub[i] = 0.0;
+  d.c[i] = m.jtype[i] == JointType::Free ? Motion::Zero() : cross(d.v[i], vJ);
+  const Force h = Y * d.v[i];
+  d.f[i] = cross(d.v[i], h);
+  if (fext) d.f[i] -= detail::fextAboutOrigin(d, i, (*fext)[i]);
+  return h;
+}
+}  // namespace
+
 const VecX& aba(const Model& m, Data& d, const VecX& q, const VecX& v, const VecX& tau,
                 const std::vector<Force>* fext) {
   detail::checkData(m, d, "aba");
@@ -35,15 +52,13 @@ const VecX& aba(const Model& m, Data& d, const VecX& q, const VecX& v, const Vec
   // Pass 1 (root to leaves): kinematics, velocities, bias forces pA = v x* I v - fext.
   Vec3 mc = Vec3::Zero();
   Force hO;
+  Motion vJ;
   for (int i = 0; i < m.nb; ++i) {
     detail::poseStep(m, d, i, q);
-    mc += detail::inertiaStep(m, d, i);
-    detail::velocityStep(m, d, i, v);
-    hO += d.h[i];
-    d.IA[i] = d.oI[i];
-    d.Dsub[i] = 0.0;
-    d.f[i] = cross(d.v[i], d.h[i]);
-    if (fext) d.f[i] -= (*fext)[i];
+    detail::velocityStep(m, d, i, v, vJ);
+    hO += abaBodyStep(m, d, i, vJ, fext);
+    const Inertia& Ib = m.inertia[i];
+    mc += Ib.m * Vec3(d.ri[i] + d.oMi[i].R * Ib.c);
   }
   detail::finishCentroidal(m, d, mc, hO);
   return abaPasses23(m, d, v, tau);
@@ -56,10 +71,10 @@ const VecX& abaWithKinematics(const Model& m, Data& d, const VecX& v, const VecX
   detail::checkV(m, "abaWithKinematics", "tau", tau);
   detail::checkFext(m, "abaWithKinematics", fext);
   for (int i = 0; i < m.nb; ++i) {
-    d.IA[i] = d.oI[i];
-    d.Dsub[i] = 0.0;
-    d.f[i] = cross(d.v[i], d.h[i]);
-    if (fext) d.f[i] -= (*fext)[i];
+    Motion vJ;
+    if (m.jtype[i] == JointType::Free) vJ = d.v[i];
+    else vJ = d.S[i] * v[m.v_idx[i]];
+    abaBodyStep(m, d, i, vJ, fext);
   }
   return abaPasses23(m, d, v, tau);
 }
@@ -111,8 +126,11 @@ const VecX& abaPasses23(const Model& m, Data& d, const VecX& v, const VecX& tau)
       d.a[i] = Motion(a0);
       // True acceleration adds gravity back; the root-frame velocity derivative
       // is S0^-1 a (the velocity-product term of a free joint is zero).
-      const Transform& O = d.oMi[i];
-      d.ddq.segment<6>(k) = O.actInv(Motion(Vec6(a0 + ag.m))).m;
+      // Root axes about the root origin: ri of the free-flyer (body 0) is zero.
+      const Mat3& R = d.oMi[i].R;
+      const Vec6 at = a0 + ag.m;
+      d.ddq.segment<3>(k).noalias() = R.transpose() * at.head<3>();
+      d.ddq.segment<3>(k + 3).noalias() = R.transpose() * (at.tail<3>() - d.ri[i].cross(at.head<3>()));
       continue;
     }
     Motion ai = d.c[i];

@@ -5,39 +5,61 @@
 
 namespace fulcrum {
 
+namespace detail {
+// Poses and composite inertias (world axes about the origin) of every subtree
+// into d.Ycrb; data.com. Shared by crba and centroidalMomentumMatrix.
+void compositeInertias(const Model& m, Data& d, const VecX& q) {
+  for (int i = 0; i < m.nb; ++i) {
+    poseStep(m, d, i, q);
+    worldInertia(m, d, i, d.Ycrb[i]);
+  }
+  // About a common point, composite inertias are plain sums.
+  for (int i = m.nb - 1; i >= 0; --i) {
+    const int p = m.parent[i];
+    if (p >= 0) d.Ycrb[p] += d.Ycrb[i];
+  }
+  Vec3 mc = Vec3::Zero();
+  for (int i = 0; i < m.nb; ++i)
+    if (m.parent[i] < 0) mc += d.Ycrb[i].h;
+  finishCom(m, d, mc);
+}
+}  // namespace detail
+
 const MatX& crba(const Model& m, Data& d, const VecX& q) {
   detail::checkData(m, d, "crba");
   detail::checkQ(m, "crba", q);
-  Vec3 mc = Vec3::Zero();
-  for (int i = 0; i < m.nb; ++i) {
-    detail::poseStep(m, d, i, q);
-    mc += detail::inertiaStep(m, d, i);
-    d.IA[i] = d.oI[i];
-  }
-  detail::finishCom(m, d, mc);
-  // World-frame composite inertias need no transform: just add to the parent.
-  for (int i = m.nb - 1; i >= 0; --i) {
-    const int p = m.parent[i];
-    if (p >= 0) d.IA[p] += d.IA[i];
-  }
+  detail::compositeInertias(m, d, q);
   for (int i = m.nb - 1; i >= 0; --i) {
     const int k = m.v_idx[i];
+    const SpatialInertia& Y = d.Ycrb[i];
     if (m.jtype[i] == JointType::Free) {
-      d.U0.noalias() = d.IA[i] * d.S0;
-      const Mat6 Mb = d.S0.transpose() * d.U0;
-      // Exactly symmetric: take the upper triangle for both halves.
+      // S0 = diag(R, R) about the root origin: the block is the composite
+      // inertia in root axes, [[R^T Io R, R^T [h]x R], [.., m 1]].
+      const Mat3& R = d.oMi[i].R;
+      Mat3 T;
+      T.noalias() = R.transpose() * Y.Io;
+      Mat3 Iroot;
+      Iroot.noalias() = T * R;
+      const Vec3 hr = R.transpose() * Y.h;
+      SpatialInertia Yr;
+      Yr.m = Y.m;
+      Yr.h = hr;
+      Yr.Io = Iroot;
+      const Mat6 Mb = Yr.matrix();
       d.M.block<6, 6>(k, k) = Mb.selfadjointView<Eigen::Upper>();
       continue;
     }
-    const Vec6 F = d.IA[i] * d.S[i].m;
-    d.M(k, k) = d.S[i].m.dot(F) + m.armature[k];
+    const Force F = Y * d.S[i];
+    d.M(k, k) = dot(F, d.S[i]) + m.armature[k];
     for (int j = m.parent[i]; j >= 0; j = m.parent[j]) {
       const int kj = m.v_idx[j];
       if (m.jtype[j] == JointType::Free) {
-        d.M.block<6, 1>(kj, k).noalias() = d.S0.transpose() * F;
+        const Mat3& R = d.oMi[j].R;
+        d.M.block<3, 1>(kj, k).noalias() = R.transpose() * F.ang();
+        d.M.block<3, 1>(kj + 3, k).noalias() = R.transpose() * F.lin();
         d.M.block<1, 6>(k, kj) = d.M.block<6, 1>(kj, k).transpose();
       } else {
-        const double x = d.S[j].m.dot(F);
+        const double x = dot(F, d.S[j]);
         d.M(kj, k) = x;
         d.M(k, kj) = x;
       }

@@ -5,13 +5,24 @@
 
 namespace fulcrum {
 
+namespace {
+// Sum of m c (c: CoM relative to the origin) for body i.
+inline void addMassMoment(const Model& m, const Data& d, int i, Vec3& mc) {
+  const Inertia& Ib = m.inertia[i];
+  Vec3 c;
+  c.noalias() = d.oMi[i].R * Ib.c;
+  c += d.ri[i];
+  mc += Ib.m * c;
+}
+}  // namespace
+
 void forwardKinematics(const Model& m, Data& d, const VecX& q) {
   detail::checkData(m, d, "forwardKinematics");
   detail::checkQ(m, "forwardKinematics", q);
   Vec3 mc = Vec3::Zero();
   for (int i = 0; i < m.nb; ++i) {
     detail::poseStep(m, d, i, q);
-    mc += detail::inertiaStep(m, d, i);
+    addMassMoment(m, d, i, mc);
   }
   detail::finishCom(m, d, mc);
 }
@@ -22,11 +33,11 @@ void forwardKinematics(const Model& m, Data& d, const VecX& q, const VecX& v) {
   detail::checkV(m, "forwardKinematics", "v", v);
   Vec3 mc = Vec3::Zero();
   Force hO;
+  Motion vJ;
   for (int i = 0; i < m.nb; ++i) {
     detail::poseStep(m, d, i, q);
-    mc += detail::inertiaStep(m, d, i);
-    detail::velocityStep(m, d, i, v);
-    hO += d.h[i];
+    detail::velocityStep(m, d, i, v, vJ);
+    hO += detail::bodyMomentum(m, d, i, mc);
   }
   detail::finishCentroidal(m, d, mc, hO);
 }
@@ -38,15 +49,16 @@ void forwardKinematics(const Model& m, Data& d, const VecX& q, const VecX& v, co
   detail::checkV(m, "forwardKinematics", "a", a);
   Vec3 mc = Vec3::Zero();
   Force hO;
+  Motion vJ;
   for (int i = 0; i < m.nb; ++i) {
     detail::poseStep(m, d, i, q);
-    mc += detail::inertiaStep(m, d, i);
-    detail::velocityStep(m, d, i, v);
-    hO += d.h[i];
+    detail::velocityStep(m, d, i, v, vJ);
+    hO += detail::bodyMomentum(m, d, i, mc);
     const int p = m.parent[i];
     if (m.jtype[i] == JointType::Free) {
       d.a[i].m.noalias() = d.S0 * a.segment<6>(m.v_idx[i]);
     } else {
+      d.c[i] = cross(d.v[i], vJ);
       d.a[i] = d.S[i] * a[m.v_idx[i]] + d.c[i];
       if (p >= 0) d.a[i] += d.a[p];
     }
@@ -70,7 +82,7 @@ Motion frameVelocityWorldAligned(const Model& m, const Data& d, int frame) {
   if (b < 0) return Motion::Zero();
   const Motion& V = d.v[b];
   const Vec3 w = V.ang();
-  return Motion(w, V.lin() + w.cross(d.oMf[frame].p));
+  return Motion(w, V.lin() + w.cross(detail::frameOffset(m, d, frame)));
 }
 
 Motion frameAccelerationWorldAligned(const Model& m, const Data& d, int frame) {
@@ -78,7 +90,7 @@ Motion frameAccelerationWorldAligned(const Model& m, const Data& d, int frame) {
   detail::checkFrame(m, "frameAccelerationWorldAligned", frame);
   const int b = m.frames[frame].body;
   if (b < 0) return Motion::Zero();
-  const Vec3 p = d.oMf[frame].p;
+  const Vec3 p = detail::frameOffset(m, d, frame);
   const Vec3 w = d.v[b].ang();
   const Vec3 vp = d.v[b].lin() + w.cross(p);  // velocity of the point
   // Spatial acceleration at the origin -> classical acceleration of point p.
@@ -91,7 +103,7 @@ void frameJacobian(const Model& m, Data& d, int frame) {
   detail::checkFrame(m, "frameJacobian", frame);
   d.J.setZero();
   int b = m.frames[frame].body;
-  const Vec3 p = d.oMf[frame].p;
+  const Vec3 p = detail::frameOffset(m, d, frame);
   while (b >= 0) {
     if (m.jtype[b] == JointType::Free) {
       for (int k = 0; k < 6; ++k) {

@@ -66,6 +66,7 @@ std::string escapeControlCharacters(const std::string& s) {
 void Model::updateDerived() {
   Model& m = *this;
   m.inertia_matrix.v_.clear();
+  m.inertia_compact.v_.clear();
   m.axis_index.v_.assign(m.nb, -1);
   m.axis_sign.v_.assign(m.nb, 1.0);
   m.xtree_rot_identity.v_.assign(m.nb, false);
@@ -81,6 +82,11 @@ void Model::updateDerived() {
     m.xtree_rot_identity.v_[b] = m.Xtree[b].R == Mat3::Identity();
     m.subtree_mass.v_[b] = m.inertia[b].m;
     m.inertia_matrix.v_.push_back(m.inertia[b].matrix());
+    SpatialInertia Y;
+    Y.m = m.inertia[b].m;
+    Y.h = m.inertia[b].m * m.inertia[b].c;
+    Y.Io = m.inertia[b].aboutOrigin();
+    m.inertia_compact.v_.push_back(Y);
   }
   for (int b = m.nb - 1; b >= 0; --b)
     if (m.parent[b] >= 0) m.subtree_mass.v_[m.parent[b]] += m.subtree_mass[b];
@@ -99,6 +105,13 @@ void Model::setBodyInertia(int body, const Inertia& I) {
   checkBody(body, "setBodyInertia");
   ModelBuilder::validateInertia(I, "model '" + name + "': body '" + body_names[body] + "'");
   inertia.v_[body] = I;
+  updateDerived();
+}
+
+void Model::setWorldInertia(const Inertia& I) {
+  if (I.m != 0.0 || !I.Ic.isZero(0.0) || !I.c.isZero(0.0))
+    ModelBuilder::validateInertia(I, "model '" + name + "': the world-welded links");
+  world_inertia_ = I;
   updateDerived();
 }
 

@@ -1,8 +1,16 @@
-// The forward-pass step shared by every algorithm (internal header).
+// The forward-pass steps shared by the algorithms (internal header).
+//
+// Where the spatial quantities are taken. Every algorithm that works in world
+// axes takes its spatial vectors about data.origin, the world position of body
+// 0's frame in this call (the free-flyer's position for a floating robot), not
+// about the world origin: positions enter only as differences from a point on
+// the robot (data.ri), so the results do not depend on where the robot is in
+// the world (no |p| x w cancellation 10 km away). data.oMi still holds world
+// poses: oMi[i].p = origin + ri[i].
 //
 // For body i, given the parent's pose and velocity already in data:
-//   oMi = oMparent * Xtree * XJ(q),  S in world,  oI = world inertia,
-//   v = vparent + S qd,  c = v x (S qd),  h = oI v.
+//   R_i = R_parent Xtree.R XJ(q).R,  ri = r_parent + R_parent Xtree.p (+ prismatic offset),
+//   S in world axes about the origin: [w; ri x w],  v = vparent + S qd.
 // Gravity is handled by the algorithms (fictitious base acceleration -g).
 #pragma once
 
@@ -61,115 +69,171 @@ inline Transform localPose(const Model& m, int i, const VecX& q) {
       X.p = Vec3(q[k], q[k + 1], q[k + 2]);
       break;
     }
-    case JointType::Fixed: break;
+    case JointType::Fixed:
+      X = Xt;
+      break;
   }
   return X;
 }
 
-// World pose oMi and world motion subspace S of body i (parent pose in data).
+inline bool isRevolute(JointType t) { return t == JointType::Revolute || t == JointType::Continuous; }
+
+// World rotation oMi[i].R, position ri[i] relative to data.origin (and the
+// world oMi[i].p), world motion subspace S of body i (parent already done).
+// Body 0 sets data.origin.
 inline void poseStep(const Model& m, Data& d, int i, const VecX& q) {
   const int p = m.parent[i];
   Transform& O = d.oMi[i];
+  Vec3& r = d.ri[i];
   const int k = m.axis_index[i];
-  const bool revolute = m.jtype[i] == JointType::Revolute || m.jtype[i] == JointType::Continuous;
-  if (revolute && k >= 0 && p >= 0) {
-    // Fast path: oMi.R = (oMp.R Xtree.R) Rot(e_k, q).
+  const JointType jt = m.jtype[i];
+  if (p >= 0) {
     const Transform& P = d.oMi[p];
     const Transform& Xt = m.Xtree[i];
-    const double qi = q[m.q_idx[i]];
-    const double s = std::sin(qi), c = std::cos(qi);
-    if (m.xtree_rot_identity[i]) {
-      rotateColumns(P.R, k, m.axis_sign[i] * s, c, O.R);
+    if (isRevolute(jt) && k >= 0) {
+      // oMi.R = (oMp.R Xtree.R) Rot(e_k, q): two columns mix.
+      const double qi = q[m.q_idx[i]];
+      const double s = std::sin(qi), c = std::cos(qi);
+      if (m.xtree_rot_identity[i]) {
+        rotateColumns(P.R, k, m.axis_sign[i] * s, c, O.R);
+      } else {
+        Mat3 A;
+        A.noalias() = P.R * Xt.R;
+        rotateColumns(A, k, m.axis_sign[i] * s, c, O.R);
+      }
+      r.noalias() = P.R * Xt.p;
     } else {
-      Mat3 A;
-      A.noalias() = P.R * Xt.R;
-      rotateColumns(A, k, m.axis_sign[i] * s, c, O.R);
+      const Transform X = localPose(m, i, q);
+      O.R.noalias() = P.R * X.R;
+      r.noalias() = P.R * X.p;
     }
-    O.p.noalias() = P.R * Xt.p;
-    O.p += P.p;
+    r += d.ri[p];
   } else {
     const Transform X = localPose(m, i, q);
-    if (p < 0) {
-      O = X;
+    O.R = X.R;
+    if (i == 0) {
+      d.origin = X.p;
+      r.setZero();
     } else {
-      const Transform& P = d.oMi[p];
-      O.R.noalias() = P.R * X.R;
-      O.p.noalias() = P.R * X.p;
-      O.p += P.p;
+      r = X.p - d.origin;  // a second root: its offset from body 0
     }
   }
-  switch (m.jtype[i]) {
+  O.p = d.origin + r;
+  switch (jt) {
     case JointType::Revolute:
     case JointType::Continuous: {
       const Vec3 w = k >= 0 ? Vec3(m.axis_sign[i] * O.R.col(k)) : Vec3(O.R * m.axis[i]);
       d.S[i].m.head<3>() = w;
-      d.S[i].m.tail<3>() = O.p.cross(w);
+      d.S[i].m.tail<3>() = r.cross(w);
       break;
     }
     case JointType::Prismatic:
       d.S[i].m.head<3>().setZero();
       d.S[i].m.tail<3>().noalias() = O.R * m.axis[i];
       break;
-    case JointType::Free: d.S0 = O.toMotionMatrix(); break;
+    case JointType::Free:
+      d.S0.setZero();
+      d.S0.topLeftCorner<3, 3>() = O.R;
+      d.S0.bottomRightCorner<3, 3>() = O.R;
+      if (i != 0) d.S0.bottomLeftCorner<3, 3>().noalias() = skew(r) * O.R;
+      break;
     case JointType::Fixed: break;
   }
 }
 
-// World spatial inertia of body i (needs oMi[i]). Returns the world CoM times mass.
-inline Vec3 inertiaStep(const Model& m, Data& d, int i) {
+// Spatial inertia of body i in world axes about data.origin (needs the pose).
+inline void worldInertia(const Model& m, const Data& d, int i, SpatialInertia& Y) {
   const Inertia& Ib = m.inertia[i];
-  const Transform& O = d.oMi[i];
-  const Vec3 c = O.actPoint(Ib.c);
-  const double mass = Ib.m;
-  const Vec3 mc = mass * c;
+  const Mat3& R = d.oMi[i].R;
+  Vec3 c;
+  c.noalias() = R * Ib.c;
+  c += d.ri[i];
+  Y.m = Ib.m;
+  Y.h = Ib.m * c;
+  // R Ic R^T + m (|c|^2 1 - c c^T).
   Mat3 T;
-  T.noalias() = O.R * Ib.Ic;
-  Mat6& I = d.oI[i];
-  // Rotational inertia about the world origin: R Ic R^T + m (|c|^2 1 - c c^T).
-  I.topLeftCorner<3, 3>().noalias() = T * O.R.transpose();
-  I.topLeftCorner<3, 3>().noalias() -= mc * c.transpose();
-  I.topLeftCorner<3, 3>().diagonal().array() += mc.dot(c);
-  // m [c]x and its transpose.
-  I(0, 3) = 0.0;     I(0, 4) = -mc.z(); I(0, 5) = mc.y();
-  I(1, 3) = mc.z();  I(1, 4) = 0.0;     I(1, 5) = -mc.x();
-  I(2, 3) = -mc.y(); I(2, 4) = mc.x();  I(2, 5) = 0.0;
-  I.bottomLeftCorner<3, 3>() = I.topRightCorner<3, 3>().transpose();
-  I.bottomRightCorner<3, 3>().setZero();
-  I(3, 3) = I(4, 4) = I(5, 5) = mass;
-  return mc;
+  T.noalias() = R * Ib.Ic;
+  Y.Io.noalias() = T * R.transpose();
+  Y.Io.noalias() -= Y.h * c.transpose();
+  Y.Io.diagonal().array() += Y.h.dot(c);
 }
 
-// Velocity, velocity-product acceleration and momentum of body i.
-inline void velocityStep(const Model& m, Data& d, int i, const VecX& v) {
+// Velocity of body i (world axes about the origin) and vJ = S qd.
+inline void velocityStep(const Model& m, Data& d, int i, const VecX& v, Motion& vJ) {
   const int p = m.parent[i];
-  Motion vJ;
   if (m.jtype[i] == JointType::Free) {
     vJ.m.noalias() = d.S0 * v.segment<6>(m.v_idx[i]);
     d.v[i] = vJ;
-    d.c[i] = Motion::Zero();  // d/dt (S0 v_local) = S0 a_local exactly
+  } else if (m.jtype[i] == JointType::Fixed) {
+    vJ = Motion::Zero();
+    d.v[i] = p < 0 ? Motion::Zero() : d.v[p];
   } else {
     vJ = d.S[i] * v[m.v_idx[i]];
     d.v[i] = p < 0 ? vJ : d.v[p] + vJ;
-    d.c[i] = cross(d.v[i], vJ);
   }
-  d.h[i].m.noalias() = d.oI[i] * d.v[i].m;
 }
 
-// Accumulates the in-pass centroidal sums into data (call with the sums).
+// Momentum of body i about the origin, [L; P], from its mass, CoM and
+// rotational inertia (no 6x6 matrix is formed). Adds m c to mc.
+inline Force bodyMomentum(const Model& m, const Data& d, int i, Vec3& mc) {
+  const Inertia& Ib = m.inertia[i];
+  const Mat3& R = d.oMi[i].R;
+  const Motion& V = d.v[i];
+  Vec3 c;
+  c.noalias() = R * Ib.c;
+  c += d.ri[i];
+  const Vec3 w = V.ang();
+  const Vec3 P = Ib.m * (V.lin() + w.cross(c));
+  Vec3 wb;
+  wb.noalias() = R.transpose() * w;
+  Vec3 Iw;
+  Iw.noalias() = Ib.Ic * wb;
+  Force h;
+  h.m.head<3>().noalias() = R * Iw;
+  h.m.head<3>() += c.cross(P);
+  h.m.tail<3>() = P;
+  mc += Ib.m * c;
+  return h;
+}
+
+// The centroidal quantities from the sums about the origin (mc = sum m c with
+// c relative to the origin; hO = total momentum about the origin).
 inline void finishCentroidal(const Model& m, Data& d, const Vec3& mc, const Force& hO) {
   const Inertia& W = m.worldInertia();
   d.mass = m.totalMass();
-  d.com = d.mass > 0.0 ? Vec3((mc + W.m * W.c) / d.mass) : Vec3::Zero();
+  const Vec3 com = d.mass > 0.0 ? Vec3((mc + W.m * (W.c - d.origin)) / d.mass) : Vec3::Zero();
+  d.rcom = com;
+  d.com = d.origin + com;
   d.hO = hO;
   d.vcom = d.mass > 0.0 ? Vec3(hO.lin() / d.mass) : Vec3::Zero();
-  d.hg = Force(hO.ang() - d.com.cross(hO.lin()), hO.lin());
+  d.hg = Force(hO.ang() - com.cross(hO.lin()), hO.lin());
 }
 
 inline void finishCom(const Model& m, Data& d, const Vec3& mc) {
   const Inertia& W = m.worldInertia();
   d.mass = m.totalMass();
-  d.com = d.mass > 0.0 ? Vec3((mc + W.m * W.c) / d.mass) : Vec3::Zero();
+  const Vec3 com = d.mass > 0.0 ? Vec3((mc + W.m * (W.c - d.origin)) / d.mass) : Vec3::Zero();
+  d.rcom = com;
+  d.com = d.origin + com;
 }
+
+// An external force on body i (world axes about the body origin) about the origin.
+inline Force fextAboutOrigin(const Data& d, int i, const Force& f) {
+  return Force(Vec3(f.ang() + d.ri[i].cross(f.lin())), f.lin());
+}
+
+// Position of a frame's origin relative to data.origin (world axes), along
+// the tree: ri of its body plus the rotated placement (no world subtraction).
+inline Vec3 frameOffset(const Model& m, const Data& d, int frame) {
+  const Frame& F = m.frames[frame];
+  Vec3 r;
+  r.noalias() = d.oMi[F.body].R * F.placement.p;
+  r += d.ri[F.body];
+  return r;
+}
+
+// Poses and subtree composite inertias into d.Ycrb, and data.com (crba.cpp).
+void compositeInertias(const Model& m, Data& d, const VecX& q);
 
 inline Motion gravityMotion(const Model& m) { return Motion(Vec3::Zero(), m.gravity); }
 

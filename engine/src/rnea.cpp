@@ -18,6 +18,7 @@ const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, cons
     const Transform X = detail::localPose(m, i, q);
     d.liMi[i] = X;
     const int p = m.parent[i];
+    if (i == 0) d.origin = X.p;
     if (fext) d.oMi[i] = p < 0 ? X : d.oMi[p] * X;
     const int k = m.v_idx[i];
     Motion& vi = d.vl[i];
@@ -65,16 +66,22 @@ const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, cons
         }
       }
     }
-    const Mat6& I = m.inertia_matrix[i];
+    const SpatialInertia& Y = m.inertia_compact[i];
     Force& fi = d.f[i];
-    fi.m.noalias() = I * ai.m;
+    fi = Y * ai;
     if (v) {
       Force& h = d.hs[i];
-      h.m.noalias() = I * vi.m;
+      h = Y * vi;
       fi += cross(vi, h);
     }
-    if (fext) fi -= d.oMi[i].actInv((*fext)[i]);
-    d.mcs[i] = m.inertia[i].m * m.inertia[i].c;
+    if (fext) {
+      // fext: world axes about the body origin; into body axes is a rotation.
+      const Mat3& R = d.oMi[i].R;
+      const Force& F = (*fext)[i];
+      fi.m.head<3>().noalias() -= R.transpose() * F.ang();
+      fi.m.tail<3>().noalias() -= R.transpose() * F.lin();
+    }
+    d.mcs[i] = Y.h;
   }
   Vec3 mc = Vec3::Zero();
   Force hO;
@@ -90,15 +97,17 @@ const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, cons
       d.tau[k] = t;
     }
     const Transform& X = d.liMi[i];
-    const Vec3 mc_parent = X.R * d.mcs[i] + m.subtree_mass[i] * X.p;
     const int p = m.parent[i];
     if (p >= 0) {
       d.f[p] += X.act(fi);
-      d.mcs[p] += mc_parent;
+      d.mcs[p] += X.R * d.mcs[i] + m.subtree_mass[i] * X.p;
       if (v) d.hs[p] += X.act(d.hs[i]);
     } else {
-      mc += mc_parent;
-      if (v) hO += X.act(d.hs[i]);
+      // A root: world axes about data.origin (body 0's origin), so only a
+      // rotation for body 0, whatever its distance from the world origin.
+      const Transform Xo(X.R, i == 0 ? Vec3::Zero() : Vec3(X.p - d.origin));
+      mc += Xo.R * d.mcs[i] + m.subtree_mass[i] * Xo.p;
+      if (v) hO += Xo.act(d.hs[i]);
     }
   }
   if (v) {

@@ -13,6 +13,7 @@
 
 #include "fulcrum/engine/centroidal.h"
 #include "fulcrum/engine/kinematics.h"
+#include "fulcrum/engine/rnea.h"
 #include "fulcrum/io/log.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "fulcrum/scenario/scenario.h"
@@ -373,16 +374,17 @@ void Runner::applyPushes() {
     const Push& e = push_[i];
     if (k < e.first || k >= e.end) continue;
     const PushSpec& p = spec_.pushes[i];
-    Vec3 point = p.point;
-    if (!p.world_point) {
-      if (!kin) {
-        forwardKinematics(m, data_, w.state().q);
-        kin = true;
-      }
-      const Frame& F = m.frames[e.frame];
-      point = data_.oMi[F.body].actPoint(F.placement.actPoint(p.offset));
+    // The wrench goes to the World about the body origin (world axes): the
+    // lever from the body origin to the push point.
+    if (!kin) {
+      forwardKinematics(m, data_, w.state().q);
+      kin = true;
     }
-    ext_[static_cast<std::size_t>(e.slot)] += Force(Vec3(p.torque + point.cross(p.force)), p.force);
+    const Frame& F = m.frames[e.frame];
+    const Transform& O = data_.oMi[F.body];
+    ext_[static_cast<std::size_t>(e.slot)] +=
+        p.world_point ? forceAtWorldPoint(data_, F.body, p.point, p.force, p.torque)
+                      : forceAtOffset(Vec3(O.R * F.placement.actPoint(p.offset)), p.force, p.torque);
   }
   for (std::size_t e = 0; e < ext_.size(); ++e) w.applyExternalWrench(ext_bodies_[e], ext_[e]);
 }

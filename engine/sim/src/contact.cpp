@@ -68,28 +68,35 @@ void ContactModel::compute(const Model& model, const Data& data, const Ground& g
   Motion v_WG;
   ground.evaluate(t, X_WG, v_WG);
   const Mat3 RT = X_WG.R.transpose();
+  // Positions enter as offsets from data.origin (the robot) and from the ground
+  // frame's origin, never as world coordinates, so a scene 10 km from the world
+  // origin gives the same forces.
+  const Vec3 gap = data.origin - X_WG.p;  // robot reference point from the ground origin
   for (size_t s = 0; s < soles_.size(); ++s) {
     const Sole& sole = soles_[s];
     const ContactParams& P = sole.spec.params;
     const Transform& O = data.oMi[sole.body];
+    const Vec3& rb = data.ri[sole.body];
     const Motion& V = data.v[sole.body];
-    const Transform X_WS = O * sole.sole_in_body;
     SoleWrench& w = out[s];
     w = SoleWrench();
     int touching = 0, sliding = 0;
     Vec3 cop_acc = Vec3::Zero();
+    Force about_body;  // world axes about the body origin
     for (size_t k = 0; k < sole.points.size(); ++k) {
       ContactPointState& st = points[sole.first_point + static_cast<int>(k)];
-      const Vec3 pW = X_WS.actPoint(sole.points[k]);
-      const Vec3 pG = X_WG.actInvPoint(pW);
+      const Vec3 lever = O.R * sole.sole_in_body.actPoint(sole.points[k]);  // point - body origin
+      const Vec3 pr = rb + lever;                                            // point - data.origin
+      const Vec3 pg = gap + pr;                                              // point - ground origin
+      const Vec3 pG = RT * pg;
       const double depth = -pG.z();
       if (depth <= 0.0) {
         if (update_anchors) st.status = PointContact::Lifted;
         continue;
       }
       // Velocity of the foot point relative to the ground point under it, ground axes.
-      const Vec3 v_foot = V.lin() + V.ang().cross(pW);
-      const Vec3 v_gnd = v_WG.lin() + v_WG.ang().cross(pW);
+      const Vec3 v_foot = V.lin() + V.ang().cross(pr);
+      const Vec3 v_gnd = v_WG.lin() + v_WG.ang().cross(pg);
       const Vec3 vG = RT * (v_foot - v_gnd);
       double fn = P.stiffness * depth - P.damping * vG.z();
       if (fn <= 0.0) {  // no adhesion: the damper may not pull
@@ -116,15 +123,17 @@ void ContactModel::compute(const Model& model, const Data& data, const Ground& g
         st.status = status;
       }
       const Vec3 fW = X_WG.R * Vec3(ft.x(), ft.y(), fn);
-      const Force fp(pW.cross(fW), fW);
+      const Force fp(lever.cross(fW), fW);
       fext[sole.body] += fp;
-      w.wrench_world += fp;
+      about_body += fp;
       w.force_world += fW;
       w.normal_force += fn;
-      cop_acc += fn * pW;
+      cop_acc += fn * pr;
       ++touching;
       if (status == PointContact::Sliding) ++sliding;
     }
+    w.wrench_body = about_body;
+    w.wrench_world = Force(Vec3(about_body.ang() + O.p.cross(about_body.lin())), about_body.lin());
     w.points_in_contact = touching;
     if (touching == 0) {
       w.status = FootContact::Lifted;
@@ -132,7 +141,7 @@ void ContactModel::compute(const Model& model, const Data& data, const Ground& g
       w.status = touching < static_cast<int>(sole.points.size()) ? FootContact::Partial
                  : sliding > 0                                    ? FootContact::Sliding
                                                                   : FootContact::Touching;
-      w.cop_world = cop_acc / w.normal_force;
+      w.cop_world = data.origin + cop_acc / w.normal_force;
     }
   }
 }

@@ -26,12 +26,13 @@ void TiltingGround::evaluate(double t, Transform& X_WG, Motion& v_WG) const {
   const double th = amp_ * std::sin(w * t + phase_);
   const double dth = amp_ * w * std::cos(w * t + phase_);
   const Mat3 R = axisAngle(axis_, std::sin(th), std::cos(th));
-  // Rotation about the pivot: x -> R (x - pivot) + pivot, applied to the base pose.
-  const Transform rot(R, pivot_ - R * pivot_);
-  X_WG = rot * base_;
-  // Spatial velocity of a rotation about an axis through the pivot (world, about origin).
+  // Rotation about the pivot: x -> R (x - pivot) + pivot, applied to the base
+  // pose (the offset from the pivot is rotated, so a pivot 10 km away loses nothing).
+  const Vec3 arm = R * (base_.p - pivot_);
+  X_WG = Transform(R * base_.R, pivot_ + arm);
+  // Angular velocity and the velocity of G's origin (a rotation about the pivot).
   const Vec3 omega = axis_ * dth;
-  v_WG = Motion(omega, pivot_.cross(omega));
+  v_WG = Motion(omega, omega.cross(arm));
 }
 
 ScriptedGround::ScriptedGround(std::vector<Key> keys) : keys_(std::move(keys)) {
@@ -91,8 +92,8 @@ void ScriptedGround::evaluate(double t, Transform& X_WG, Motion& v_WG) const {
   const Mat3 Rz = Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()).toRotationMatrix();
   const Mat3 Ry = Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()).toRotationMatrix();
   const Vec3 w = Vec3::UnitZ() * drpy.z() + Rz * Vec3::UnitY() * drpy.y() + Rz * Ry * Vec3::UnitX() * drpy.x();
-  // Spatial velocity about the world origin: linear part = dp - w x p.
-  v_WG = Motion(w, dp - w.cross(p));
+  // Angular velocity and the velocity of G's origin.
+  v_WG = Motion(w, dp);
 }
 
 }  // namespace fulcrum::sim

@@ -324,9 +324,12 @@ void World::readSensors() {
     state_.sensors.base_angular_velocity = state_.v.segment<3>(0);
   }
   // The sensor measures what the foot exerts on the ground: minus the contact wrench.
+  // (From the wrench about the body origin: body axes, then the sensor frame on the body.)
   for (size_t s = 0; s < contact_.soles().size(); ++s) {
-    const Transform X_WF = data_.oMi[contact_.soles()[s].body] * m.frames[sensor_frame_[s]].placement;
-    state_.sensors.ft[s].wrench_sensor = X_WF.actInv(Force(Vec6(-wrenches_[s].wrench_world.m)));
+    const Mat3& R = data_.oMi[contact_.soles()[s].body].R;
+    const Force& Wb = wrenches_[s].wrench_body;
+    const Force body_axes(Vec3(-(R.transpose() * Wb.ang())), Vec3(-(R.transpose() * Wb.lin())));
+    state_.sensors.ft[s].wrench_sensor = m.frames[sensor_frame_[s]].placement.actInv(body_axes);
   }
   if (config_.noise.any()) addSensorNoise();
   // ZMP from the (possibly noisy) reading, with the sensor-to-sole geometry known on the foot.

@@ -1,9 +1,10 @@
-// Articulated-body algorithm (RBDA §7.3, floating base §9.4) in world coordinates.
+// Articulated-body algorithm (RBDA §7.3, floating base §9.4) in world axes,
+// about data.origin (body 0's origin, data.h).
 //
 //   (M(q) + diag(armature)) qdd = tau - damping .* v - C(q, v) v - g(q) + J^T fext
 //
-// fext (optional): one spatial force per body, world coordinates about the world
-// origin. For a floating base, tau[0:6] is ignored (the free-flyer is passive);
+// fext (optional): one spatial force per body, world axes about that body's
+// origin (rnea.h, forceAtOffset). For a floating base, tau[0:6] is ignored (the free-flyer is passive);
 // ddq[0:6] is the derivative of the root-frame base velocity [w_B; v_B].
 // Writes data.ddq, data.a (true accelerations), the kinematics of
 // forwardKinematics(q, v) and the in-pass centroidal quantities.

@@ -1,4 +1,4 @@
-// Composite-rigid-body algorithm (RBDA §6.2) in world coordinates, and the
+// Composite-rigid-body algorithm (RBDA §6.2) in world axes about data.origin, and the
 // sparse LTDL factorisation of the mass matrix (RBDA §6.3).
 #pragma once
 
@@ -8,8 +8,8 @@
 namespace fulcrum {
 
 // Joint-space inertia matrix M(q), armature on the diagonal. Fills both
-// triangles of data.M. Also writes data.oMi, data.S, data.oI and data.IA
-// (composite inertias, world frame) and data.com.
+// triangles of data.M. Also writes data.oMi, data.ri, data.S, data.Ycrb
+// (composite inertias, world axes about data.origin) and data.com.
 const MatX& crba(const Model& model, Data& data, const VecX& q);
 
 // Factorises data.M = L^T D L using the tree's sparsity (dof_parent), into

@@ -4,8 +4,11 @@
 // the heap: everything below is allocated by the constructor. One Model can
 // serve many Data objects (one per thread).
 //
-// Spatial quantities are in world coordinates and taken about the world
-// origin unless the name says otherwise (suffix _local: body coordinates).
+// Spatial quantities are in world axes and taken about data.origin, a point
+// on the robot (the world position of body 0's frame, set by every call),
+// unless the comment says otherwise. Taking them about a point on the robot
+// keeps them exact however far from the world origin the robot is (see
+// docs/conventions.md, "Where spatial quantities are taken").
 #pragma once
 
 #include <vector>
@@ -28,13 +31,15 @@ struct Data {
   }
 
   // --- kinematics (forwardKinematics, and the first pass of every algorithm) --
+  Vec3 origin = Vec3::Zero();   // world point the spatial quantities are about (body 0's frame origin)
   std::vector<Transform> oMi;   // [nb] world pose of each body frame
-  std::vector<Motion> S;        // [nb] joint motion subspace in world (1-DoF joints)
-  Mat6 S0 = Mat6::Zero();       // free-flyer motion subspace (world), floating base only
-  std::vector<Motion> v;        // [nb] body spatial velocity (world, at origin)
-  std::vector<Motion> a;        // [nb] body spatial acceleration (world, at origin)
-  std::vector<Motion> c;        // [nb] velocity-product acceleration v x S qdot
-  std::vector<Mat6> oI;         // [nb] body spatial inertia (world, about origin)
+  std::vector<Vec3> ri;         // [nb] oMi[i].p - origin, computed along the tree (exact, not by subtraction)
+  std::vector<Motion> S;        // [nb] joint motion subspace, world axes about origin (1-DoF joints)
+  Mat6 S0 = Mat6::Zero();       // free-flyer motion subspace (world axes), floating base only
+  std::vector<Motion> v;        // [nb] body spatial velocity, world axes about origin
+  std::vector<Motion> a;        // [nb] body spatial acceleration, world axes about origin
+  std::vector<Motion> c;        // [nb] aba: velocity-product acceleration v x S qdot
+  std::vector<SpatialInertia> Ycrb;  // [nb] crba/CMM: composite inertia of each subtree, world axes about origin
   std::vector<Transform> oMf;   // [nframes] world pose of each frame
 
   // --- body-frame quantities (rnea works in body coordinates) ---------------
@@ -45,8 +50,7 @@ struct Data {
   std::vector<Vec3> mcs;        // [nb] sum m r_com over the subtree of i, body coordinates
 
   // --- dynamics workspaces ----------------------------------------------------
-  std::vector<Force> h;         // [nb] body momentum oI v
-  std::vector<Force> f;         // [nb] RNEA body forces (body coordinates) / ABA bias forces pA (world)
+  std::vector<Force> f;         // [nb] RNEA body forces (body coordinates) / ABA bias forces pA (world axes about origin)
   std::vector<Mat6> IA;         // [nb] articulated (ABA) or composite (CRBA) inertias
   std::vector<Vec6> U;          // [nb] IA S
   std::vector<double> D;        // [nb] S^T IA S + armature
@@ -71,9 +75,10 @@ struct Data {
   // --- centroidal quantities (world axes) -------------------------------------
   // Filled by forwardKinematics/rnea/aba in-pass, and by the from-scratch routines.
   double mass = 0.0;            // total mass (world-welded links included)
-  Vec3 com = Vec3::Zero();      // centre of mass r_G
+  Vec3 com = Vec3::Zero();      // centre of mass r_G (world)
+  Vec3 rcom = Vec3::Zero();     // r_G - origin, formed from the sums about the origin
   Vec3 vcom = Vec3::Zero();     // its velocity dr_G/dt
-  Force hO;                     // total spatial momentum about the world origin
+  Force hO;                     // total spatial momentum, world axes about data.origin
   Force hg;                     // centroidal momentum: [L about CoM; linear momentum]
   Vec3 acom = Vec3::Zero();     // CoM acceleration (after rnea/aba with acceleration)
 };

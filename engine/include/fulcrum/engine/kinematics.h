@@ -1,10 +1,11 @@
 // Forward kinematics: body poses, velocities and accelerations, frame poses.
 //
-// Writes: data.oMi, data.S, data.S0, data.oI, data.oMf (updateFramePlacements),
-//         data.v, data.c (with v), data.a (with v and a), and, with v, the
-//         in-pass centroidal quantities data.com, data.vcom, data.hO, data.hg.
+// Writes: data.origin, data.oMi, data.ri, data.S, data.S0, data.oMf
+//         (updateFramePlacements), data.com; with v data.v and the in-pass
+//         centroidal quantities data.vcom, data.hO, data.hg; with v and a data.c, data.a.
 // Pre:    q.size() == nq (quaternion normalised internally), v.size() == a.size() == nv.
-// All spatial outputs are in world coordinates about the world origin.
+// Spatial outputs (S, v, a, hO) are in world axes about data.origin, the world
+// position of body 0's frame (data.h); poses oMi and oMf are world poses.
 #pragma once
 
 #include "fulcrum/engine/data.h"

@@ -118,6 +118,7 @@ struct Model {
   ModelArray<bool> xtree_rot_identity;
   ModelArray<double> subtree_mass;  // mass of body i and its descendants
   ModelArray<Mat6> inertia_matrix;  // inertia[i] as a 6x6 matrix (body frame)
+  ModelArray<SpatialInertia> inertia_compact;  // inertia[i] about the body origin, compact (body frame)
 
   // --- per named joint [njoints], engine order (= v order after the base) --
   std::vector<std::string> joint_names;
@@ -149,6 +150,9 @@ struct Model {
   void setJointPlacement(int body, const Transform& X);
   // The joint axis of body b (1-DoF joints; normalised, non-zero, finite).
   void setJointAxis(int body, const Vec3& axis);
+  // The lumped inertia of the world-welded links (world frame; mass may be 0),
+  // e.g. to move a fixed-base robot's welded base with its root placement.
+  void setWorldInertia(const Inertia& I);
 
   // Lookups: -1 when absent.
   int jointIndex(const std::string& joint_name) const;

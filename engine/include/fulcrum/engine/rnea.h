@@ -2,8 +2,8 @@
 //
 //   tau = M(q) a + C(q, v) v + g(q) - J^T fext + armature .* a + damping .* v
 //
-// fext (optional) holds one spatial force per body, in world coordinates about
-// the world origin (see forceAtPoint). For a floating base, tau[0:6] is the
+// fext (optional) holds one spatial force per body, world axes about that
+// body's origin oMi[i].p (see forceAtOffset). For a floating base, tau[0:6] is the
 // wrench the free-flyer would need, expressed in the root frame (zero when a
 // is the true acceleration).
 // Works in body coordinates (constant body inertias). Writes: data.tau,
@@ -19,10 +19,19 @@
 
 namespace fulcrum {
 
-// A force `f` and couple `n` (world axes) applied at world point `p`, as a spatial
-// force about the world origin.
-inline Force forceAtPoint(const Vec3& p, const Vec3& f, const Vec3& n = Vec3::Zero()) {
-  return Force(n + p.cross(f), f);
+// A force `f` and couple `n` (world axes) applied at the point `offset` from a
+// body's origin (offset = point - oMi[body].p, world axes), as that body's fext
+// entry (world axes about its origin).
+inline Force forceAtOffset(const Vec3& offset, const Vec3& f, const Vec3& n = Vec3::Zero()) {
+  return Force(n + offset.cross(f), f);
+}
+
+// The same for a force at a world point, given the kinematics in data (after
+// forwardKinematics): the lever is formed as (point - data.origin) - data.ri[body],
+// so it keeps its digits far from the world origin.
+inline Force forceAtWorldPoint(const Data& data, int body, const Vec3& point, const Vec3& f,
+                               const Vec3& n = Vec3::Zero()) {
+  return forceAtOffset(Vec3((point - data.origin) - data.ri[static_cast<std::size_t>(body)]), f, n);
 }
 
 const VecX& rnea(const Model& model, Data& data, const VecX& q, const VecX& v, const VecX& a,

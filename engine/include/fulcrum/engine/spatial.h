@@ -187,6 +187,43 @@ struct Inertia {
   double kineticEnergy(const Motion& v) const { return 0.5 * dot((*this) * v, v); }
 };
 
+// A rigid-body (or composite) inertia about a point, compact: mass m, first
+// moment h = m c (c: centre of mass from the point) and the rotational inertia
+// Io about the point (symmetric). Sums of bodies about the same point are plain
+// sums; I v costs 24 multiplications instead of the 6x6 product's 36.
+struct SpatialInertia {
+  double m = 0.0;
+  Vec3 h = Vec3::Zero();
+  Mat3 Io = Mat3::Zero();
+  SpatialInertia& operator+=(const SpatialInertia& o) {
+    m += o.m;
+    h += o.h;
+    Io += o.Io;
+    return *this;
+  }
+  // [n; f] = [Io w + h x v; m v - h x w].
+  Force operator*(const Motion& x) const {
+    const Vec3 w = x.ang(), v = x.lin();
+    Force f;
+    f.m.head<3>().noalias() = Io * w;
+    f.m.head<3>() += h.cross(v);
+    f.m.tail<3>() = m * v - h.cross(w);
+    return f;
+  }
+  // The dense matrix [[Io, [h]x], [[h]x^T, m 1]].
+  Mat6 matrix() const {
+    Mat6 M;
+    M.topLeftCorner<3, 3>() = Io;
+    M(0, 3) = 0.0;     M(0, 4) = -h.z(); M(0, 5) = h.y();
+    M(1, 3) = h.z();   M(1, 4) = 0.0;    M(1, 5) = -h.x();
+    M(2, 3) = -h.y();  M(2, 4) = h.x();  M(2, 5) = 0.0;
+    M.bottomLeftCorner<3, 3>() = M.topRightCorner<3, 3>().transpose();
+    M.bottomRightCorner<3, 3>().setZero();
+    M(3, 3) = M(4, 4) = M(5, 5) = m;
+    return M;
+  }
+};
+
 inline Force operator*(const Mat6& I, const Motion& v) { return Force(Vec6(I * v.m)); }
 
 }  // namespace fulcrum

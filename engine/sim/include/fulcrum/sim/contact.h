@@ -67,6 +67,7 @@ struct Sole {
 // Per-step contact output.
 struct SoleWrench {
   Force wrench_world;          // ground -> foot wrench, world coordinates about the world origin
+  Force wrench_body;           // the same wrench, world axes about the sole body's origin (exact far from the origin)
   Vec3 force_world = Vec3::Zero();
   Vec3 cop_world = Vec3::Zero();  // centre of pressure (only meaningful when normal force > 0)
   double normal_force = 0.0;

@@ -1,8 +1,9 @@
 // Ground surfaces whose pose may move with time.
 //
 // A ground is the plane z = 0 of a ground frame G, its normal +z_G pointing out
-// of the ground. evaluate(t) gives the pose of G in the world and its spatial
-// velocity (world coordinates about the world origin). Implementations must be
+// of the ground. evaluate(t) gives the pose of G in the world and its velocity
+// [w; v_G]: the angular velocity and the velocity of G's origin, world axes (a
+// ground point x moves at v_G + w x (x - p_G)). Implementations must be
 // pure functions of t (no state), so replays and checkpoints need only t.
 #pragma once
 

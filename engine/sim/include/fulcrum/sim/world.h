@@ -211,7 +211,8 @@ class World {
   std::uint64_t stateHash() const;
 
   // External inputs (from another tool): a wrench on a body for the next step,
-  // world coordinates about the world origin. Cleared after each step.
+  // world axes about the body's origin (as the engine's fext; forceAtOffset
+  // builds one from a force at a point). Cleared after each step.
   void applyExternalWrench(int body, const Force& f);
 
  private:

@@ -1,0 +1,3 @@
+# bad: ground.kind
+robot: {urdf: ../../../robots/models/pendulum_foot.urdf}
+ground: {kind: wavy}

@@ -1,0 +1,3 @@
+# bad: not a mapping
+- just
+- a list

@@ -1,0 +1,2 @@
+# bad: robot.urdf missing
+robot: {floating: true}
