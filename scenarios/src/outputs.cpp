@@ -455,6 +455,28 @@ class ProgressObserver : public RunObserver {
 
 }  // namespace
 
+struct RunOutputs::Impl {
+  Impl(const Runner& r, const std::string& log_path, const std::string& start_checkpoint)
+      : kin(r), csv(r, kin), sticks(r, kin), metrics(kin) {
+    observers = {&kin, &sticks, &csv, &metrics};
+    if (!log_path.empty()) {
+      log.emplace(log_path, start_checkpoint);
+      observers.push_back(&*log);
+    }
+  }
+  TickKinematics kin;
+  SignalsCsv csv;
+  Sticks sticks;
+  Metrics metrics;
+  std::optional<LogObserver> log;
+  std::vector<RunObserver*> observers;
+};
+
+RunOutputs::RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint)
+    : impl_(std::make_unique<Impl>(r, log_path, start_checkpoint)) {}
+RunOutputs::~RunOutputs() = default;
+const std::vector<RunObserver*>& RunOutputs::observers() const { return impl_->observers; }
+
 RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   namespace fs = std::filesystem;
   RunResult res;
@@ -479,18 +501,15 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   const std::string dir = fs::path(opt.out_dir).string();
   auto file = [&](const char* n) { return (fs::path(dir) / n).string(); };
 
-  TickKinematics kin(r);
-  SignalsCsv csv(r, kin);
-  Sticks sticks(r, kin);
-  Metrics metrics(kin);
+  RunOutputs outputs(r, opt.write_log ? file("run.flog") : std::string(), start_checkpoint);
+  const TickKinematics& kin = outputs.impl_->kin;
+  const SignalsCsv& csv = outputs.impl_->csv;
+  const Sticks& sticks = outputs.impl_->sticks;
+  const Metrics& metrics = outputs.impl_->metrics;
+  const std::optional<LogObserver>& log = outputs.impl_->log;
   ProgressObserver progress(opt.progress);
-  std::optional<LogObserver> log;
   std::optional<CheckpointAt> ckpt;
-  std::vector<RunObserver*> obs{&kin, &sticks, &csv, &metrics};
-  if (opt.write_log) {
-    log.emplace(file("run.flog"), start_checkpoint);
-    obs.push_back(&*log);
-  }
+  std::vector<RunObserver*> obs = outputs.observers();
   if (opt.checkpoint_at >= 0 && !opt.checkpoint_path.empty()) {
     ckpt.emplace(opt.checkpoint_at, opt.checkpoint_path);
     obs.push_back(&*ckpt);

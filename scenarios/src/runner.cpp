@@ -402,13 +402,19 @@ sim::StepStatus Runner::run(const std::vector<RunObserver*>& observers) {
   for (RunObserver* o : observers) o->onStart(*this);
   sim::StepStatus status = sim::StepStatus::Ok;
   while (world_->state().step < spec_.steps) {
-    for (RunObserver* o : observers) o->beforeStep(*this);
-    status = step();
+    status = stepObserved(observers);
     if (status != sim::StepStatus::Ok) break;
-    for (RunObserver* o : observers) o->onStep(*this);
   }
   const std::string error = status == sim::StepStatus::Ok ? std::string() : world_->lastError();
   for (RunObserver* o : observers) o->onFinish(*this, error);
+  return status;
+}
+
+sim::StepStatus Runner::stepObserved(const std::vector<RunObserver*>& observers) {
+  for (RunObserver* o : observers) o->beforeStep(*this);
+  const sim::StepStatus status = step();
+  if (status == sim::StepStatus::Ok)
+    for (RunObserver* o : observers) o->onStep(*this);
   return status;
 }
 

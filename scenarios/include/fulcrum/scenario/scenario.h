@@ -277,8 +277,13 @@ class Runner {
   const std::string& lastError() const { return world_->lastError(); }
 
   // The one step loop: steps to plannedSteps() (or the first divergence),
-  // calling the observers around each step.
+  // calling the observers around each step: onStart, stepObserved() per step,
+  // onFinish.
   sim::StepStatus run(const std::vector<RunObserver*>& observers = {});
+  // One step of run(): the observers' beforeStep, step(), and their onStep
+  // when the step is good. For a caller that drives the loop itself (it calls
+  // onStart and onFinish; bench/bench_layers.cpp).
+  [[nodiscard]] sim::StepStatus stepObserved(const std::vector<RunObserver*>& observers);
 
   // Checkpoints of this run, and restoring one (checked: same model hash,
   // same scenario hash, step within the plan, state hash after restore).
@@ -372,6 +377,25 @@ struct RunResult {
   std::vector<std::string> model_warnings;  // the URDF loader's (Runner::modelWarnings)
   // The metrics of the scenario's kind: (name, JSON value text), summary order.
   std::vector<std::pair<std::string, std::string>> headline;
+};
+
+// The observers runScenario hangs on a run, in its order: the tick
+// kinematics, sticks.csv and signals.csv (their text in memory), the metrics
+// (and the run hash) and, when log_path is not empty, the log. For a caller
+// that steps a scenario exactly as `fulcrum run` does, outputs included:
+// onStart on observers(), Runner::stepObserved(observers()) per step, onFinish.
+class RunOutputs {
+ public:
+  RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint = "");
+  ~RunOutputs();
+  RunOutputs(const RunOutputs&) = delete;
+  RunOutputs& operator=(const RunOutputs&) = delete;
+  const std::vector<RunObserver*>& observers() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  friend RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt);
 };
 
 // Runs the scenario and writes DIR/run.flog, signals.csv, sticks.csv and
