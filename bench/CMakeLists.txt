@@ -26,3 +26,10 @@ target_link_libraries(fulcrum_bench_step PRIVATE fulcrum::engine fulcrum::sim fu
 target_compile_definitions(fulcrum_bench_step PRIVATE FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}"
                            FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fulcrum_bench_step PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The humanoid kick's step in three layers: ABA, World::step(), the scenario's
+# step with its controller and outputs (scenarios/humanoid_kick.yaml).
+add_executable(fulcrum_bench_layers bench_layers.cpp)
+target_link_libraries(fulcrum_bench_layers PRIVATE fulcrum::engine fulcrum::sim fulcrum::scenario benchmark::benchmark)
+target_compile_definitions(fulcrum_bench_layers PRIVATE FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(fulcrum_bench_layers PRIVATE ${FULCRUM_WARNINGS})
