@@ -40,6 +40,7 @@ option(FULCRUM_PYTHON "Build the Python module (pybind11, NumPy)" ON)
 option(FULCRUM_INSTALL "Generate the install rules" ON)
 option(FULCRUM_FUZZ "Build the libFuzzer targets (tests/fuzz, docs/fuzzing.md; clang only): everything under ASan + UBSan, static" OFF)
 option(FULCRUM_SANITIZE "Build everything under AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer)" OFF)
+option(FULCRUM_NATIVE "Tune the code for the build machine (-march=native; -ffp-contract=off stays): not portable, and the state hashes may differ from the portable build's (scripts/native_hashes.sh)" OFF)
 if(FULCRUM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FULCRUM_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang)")
@@ -55,6 +56,19 @@ endif()
 if(FULCRUM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FULCRUM_NATIVE)
+  # -mno-fma on x86: with __FMA__ Eigen computes pmadd with explicit FMA
+  # instructions (-ffp-contract=off does not stop those), which changes every
+  # state hash from the first step; without FMA the native build simulates bit
+  # for bit like the portable one (scripts/native_hashes.sh).
+  set(_native -march=native)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$")
+    list(APPEND _native -mno-fma)
+  endif()
+  add_compile_options("$<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:${_native}>" "$<$<COMPILE_LANG_AND_ID:C,GNU,Clang>:${_native}>")
+  string(JOIN " " _native_text ${_native})
+  message(STATUS "FULCRUM_NATIVE: ${_native_text} (binaries for this machine only; -ffp-contract=off kept)")
 endif()
 set(BUILD_SHARED_LIBS ${FULCRUM_SHARED})
 
