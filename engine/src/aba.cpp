@@ -29,13 +29,14 @@ namespace {
 // Pass-1 dynamics of body i once its pose and velocity are known: world
 // inertia (articulated inertia seed), velocity-product term c = v x vJ, bias
 // force pA = v x* (I v) - fext. Returns the body's momentum I v.
-inline Force abaBodyStep(const Model& m, Data& d, int i, const Motion& vJ, const std::vector<Force>* fext) {
+inline Force abaBodyStep(const Model& m, Data& d, int i, const Motion& vJ, const std::vector<Force>* fext, Vec3& mc) {
   SpatialInertia Y;
   detail::worldInertia(m, d, i, Y);
-  d.IA[i] = Y.matrix();
+  Y.writeMatrix(d.IA[i]);
   d.Dsub[i] = 0.0;
   d.c[i] = m.jtype[i] == JointType::Free ? Motion::Zero() : cross(d.v[i], vJ);
   const Force h = Y * d.v[i];
+  mc += Y.h;
   d.f[i] = cross(d.v[i], h);
   if (fext) d.f[i] -= detail::fextAboutOrigin(d, i, (*fext)[i]);
   return h;
@@ -56,9 +57,7 @@ const VecX& aba(const Model& m, Data& d, const VecX& q, const VecX& v, const Vec
   for (int i = 0; i < m.nb; ++i) {
     detail::poseStep(m, d, i, q);
     detail::velocityStep(m, d, i, v, vJ);
-    hO += abaBodyStep(m, d, i, vJ, fext);
-    const Inertia& Ib = m.inertia[i];
-    mc += Ib.m * Vec3(d.ri[i] + d.oMi[i].R * Ib.c);
+    hO += abaBodyStep(m, d, i, vJ, fext, mc);
   }
   detail::finishCentroidal(m, d, mc, hO);
   return abaPasses23(m, d, v, tau);
@@ -70,11 +69,12 @@ const VecX& abaWithKinematics(const Model& m, Data& d, const VecX& v, const VecX
   detail::checkV(m, "abaWithKinematics", "v", v);
   detail::checkV(m, "abaWithKinematics", "tau", tau);
   detail::checkFext(m, "abaWithKinematics", fext);
+  Vec3 mc = Vec3::Zero();  // (the centroidal sums are forwardKinematics')
   for (int i = 0; i < m.nb; ++i) {
     Motion vJ;
     if (m.jtype[i] == JointType::Free) vJ = d.v[i];
     else vJ = d.S[i] * v[m.v_idx[i]];
-    abaBodyStep(m, d, i, vJ, fext);
+    abaBodyStep(m, d, i, vJ, fext, mc);
   }
   return abaPasses23(m, d, v, tau);
 }

@@ -213,6 +213,10 @@ struct SpatialInertia {
   // The dense matrix [[Io, [h]x], [[h]x^T, m 1]].
   Mat6 matrix() const {
     Mat6 M;
+    writeMatrix(M);
+    return M;
+  }
+  void writeMatrix(Mat6& M) const {
     M.topLeftCorner<3, 3>() = Io;
     M(0, 3) = 0.0;     M(0, 4) = -h.z(); M(0, 5) = h.y();
     M(1, 3) = h.z();   M(1, 4) = 0.0;    M(1, 5) = -h.x();
@@ -220,7 +224,6 @@ struct SpatialInertia {
     M.bottomLeftCorner<3, 3>() = M.topRightCorner<3, 3>().transpose();
     M.bottomRightCorner<3, 3>().setZero();
     M(3, 3) = M(4, 4) = M(5, 5) = m;
-    return M;
   }
 };
 
