@@ -41,12 +41,24 @@ const BalanceState& MomentumEstimator::estimate(const SensorReadings& s) {
   const Vec3 vS0 = vF.lin() + vF.ang().cross(off);
   const Mat3 R = Q.toRotationMatrix();
   v_.segment<3>(3) = -(R.transpose() * vS0);
-  forwardKinematics(m, data_, q_, v_);
-  updateFramePlacements(m, data_);
+  // The root's linear velocity v_B moves every moving body by the same world
+  // velocity u = R v_B: P += M u and the momentum about data.origin gains
+  // (sum m c) x u. No second kinematics pass (the poses do not depend on v).
+  const Vec3 u = R * Vec3(v_.segment<3>(3));
+  const Inertia& W = m.worldInertia();
+  const double moving = data_.mass - W.m;
+  const Vec3 mc = data_.mass * data_.rcom - W.m * (W.c - data_.origin);
+  const Vec3 P = data_.hO.lin() + moving * u;
+  const Vec3 Lo = data_.hO.ang() + mc.cross(u);
+  // data() stays what forwardKinematics(q, v) with this v_B gives (callers read it).
+  for (int i = 0; i < m.nb; ++i) data_.v[i].m.tail<3>() += u;
+  data_.hO = Force(Lo, P);
+  data_.vcom = data_.mass > 0.0 ? Vec3(P / data_.mass) : Vec3::Zero();
+  data_.hg = Force(Vec3(Lo - data_.rcom.cross(P)), P);
   const Vec3 p = data_.oMf[frame_].actPoint(placement_.p);
   out_.support = p;
   out_.r_G = data_.com - p;
-  out_.L = angularMomentumAbout(data_, p);
+  out_.L = Lo - (p - data_.origin).cross(P);
   return out_;
 }
 

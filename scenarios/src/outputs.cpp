@@ -336,7 +336,7 @@ class Metrics : public RunObserver {
   void onStep(const Runner& r) override {
     const sim::World& w = r.world();
     const double dt = w.config().dt;
-    const std::uint64_t h = w.stateHash();  // = the record's hash field
+    const std::uint64_t h = r.stateHash();  // = the record's hash field
     run_hash = sim::fnv1a(&h, 8, run_hash);
     // Per physics step: sole contact.
     const auto& soles = w.contact().soles();

@@ -413,10 +413,17 @@ sim::StepStatus Runner::run(const std::vector<RunObserver*>& observers) {
 sim::StepStatus Runner::stepObserved(const std::vector<RunObserver*>& observers) {
   for (RunObserver* o : observers) o->beforeStep(*this);
   const sim::StepStatus status = step();
-  if (status == sim::StepStatus::Ok)
+  if (status == sim::StepStatus::Ok && !observers.empty()) {
+    // The observers see a const Runner: the state cannot change until they return.
+    step_hash_ = world_->stateHash();
+    step_hash_valid_ = true;
     for (RunObserver* o : observers) o->onStep(*this);
+    step_hash_valid_ = false;
+  }
   return status;
 }
+
+std::uint64_t Runner::stateHash() const { return step_hash_valid_ ? step_hash_ : world_->stateHash(); }
 
 sim::Checkpoint Runner::checkpoint() const {
   sim::Checkpoint c;
@@ -548,7 +555,7 @@ void LogObserver::onStart(const Runner& r) {
 }
 
 void LogObserver::onStep(const Runner& r) {
-  layout_.fill(r.world(), r.lastExternal(), rec_.data());
+  layout_.fill(r.world(), r.lastExternal(), rec_.data(), r.stateHash());
   writer_->append(rec_.data());
 }
 

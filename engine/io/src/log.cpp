@@ -351,6 +351,10 @@ bool LogLayout::sameNamesAndTypes(const LogLayout& o) const {
 }
 
 void LogLayout::fill(const World& w, const std::vector<Force>& ext, unsigned char* out) const {
+  fill(w, ext, out, w.stateHash());
+}
+
+void LogLayout::fill(const World& w, const std::vector<Force>& ext, unsigned char* out, std::uint64_t state_hash) const {
   const Model& m = w.model();
   // The record this world makes, counted before anything is written: a layout
   // made for another world must not write past `out`.
@@ -400,8 +404,7 @@ void LogLayout::fill(const World& w, const std::vector<Force>& ext, unsigned cha
   for (int j = 0; j < m.njoints; ++j) store(p, tau[m.jointV(j)]);
   for (std::size_t e = 0; e < ext_count_; ++e)
     for (int c = 0; c < 6; ++c) store(p, e < ext.size() ? ext[e].m[c] : 0.0);
-  const std::uint64_t h = w.stateHash();
-  std::memcpy(p, &h, 8);
+  std::memcpy(p, &state_hash, 8);
 }
 
 std::uint64_t recordHash(const unsigned char* record, std::size_t record_bytes) {

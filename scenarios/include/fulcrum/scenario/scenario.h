@@ -284,6 +284,10 @@ class Runner {
   // when the step is good. For a caller that drives the loop itself (it calls
   // onStart and onFinish; bench/bench_layers.cpp).
   [[nodiscard]] sim::StepStatus stepObserved(const std::vector<RunObserver*>& observers);
+  // World::stateHash() of the current state. Inside stepObserved's onStep
+  // calls it is computed once and shared (the metrics' run hash and the log
+  // record both need it); elsewhere it is computed on each call.
+  std::uint64_t stateHash() const;
 
   // Checkpoints of this run, and restoring one (checked: same model hash,
   // same scenario hash, step within the plan, state hash after restore).
@@ -301,6 +305,8 @@ class Runner {
   std::string urdf_;
   std::vector<std::string> model_warnings_;
   std::uint64_t model_hash_ = 0;
+  std::uint64_t step_hash_ = 0;
+  bool step_hash_valid_ = false;  // true only while stepObserved runs the onStep observers
   std::shared_ptr<const sim::Ground> ground_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<ScenarioController> controller_;

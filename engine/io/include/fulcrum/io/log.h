@@ -105,9 +105,11 @@ class LogLayout {
   void add(LogField f) { fields_.push_back(std::move(f)); }
 
   // Writes the record of the world's current state (after a step). ext holds
-  // the wrench applied during that step to each ext body (world, about the
-  // origin). `out` has recordBytes() bytes. Does not allocate.
+  // the wrench applied during that step to each ext body (world axes, about
+  // the body's origin). `out` has recordBytes() bytes. Does not allocate.
   void fill(const World& world, const std::vector<Force>& ext, unsigned char* out) const;
+  // The same with the world's stateHash() already computed by the caller.
+  void fill(const World& world, const std::vector<Force>& ext, unsigned char* out, std::uint64_t state_hash) const;
 
  private:
   std::vector<LogField> fields_;
