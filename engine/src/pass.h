@@ -226,6 +226,7 @@ inline Force fextAboutOrigin(const Data& d, int i, const Force& f) {
 // the tree: ri of its body plus the rotated placement (no world subtraction).
 inline Vec3 frameOffset(const Model& m, const Data& d, int frame) {
   const Frame& F = m.frames[frame];
+  if (F.body < 0) return Vec3(d.oMf[frame].p - d.origin);  // welded to the world: a world point
   Vec3 r;
   r.noalias() = d.oMi[F.body].R * F.placement.p;
   r += d.ri[F.body];
