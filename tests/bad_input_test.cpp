@@ -77,6 +77,8 @@ const std::vector<UrdfCase> kUrdfCases = {
     {"loop_detached.urdf", {"link 'ring_a'", "'a_to_b'", "'b_to_a'", "form a loop"}},
     // Found by fuzz_urdf: a joint name with a newline (&#10; or a raw one) made a two-line error.
     {"fuzz/urdf_name_newline.urdf", {"joint 'sli\\n", "zero-length axis"}},
+    // Found by fuzz_urdf: "%n" in a vector component reached urdfdom's log as a printf format (SEGV).
+    {"fuzz/urdf_percent_format.urdf", {"<origin> attribute 'xyz'", "contains '%'"}},
     {"several_roots.urdf", {"two root links", "base", "stray"}},
     {"duplicate_link.urdf", {"link 'arm'", "not unique"}},
     {"duplicate_joint.urdf", {"joint 'shoulder'", "not unique"}},

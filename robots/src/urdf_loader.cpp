@@ -131,12 +131,31 @@ void addSubtree(ModelBuilder& b, const urdf::Link& link, const std::string& src,
 // child of two joints, or joints that form a loop, are errors (urdfdom would
 // keep one parent, or drop the links of a loop, and leak the loop's objects).
 // Text that TinyXML cannot read is left to urdfdom's messages.
+// urdfdom passes some messages that quote the input (e.g. a vector component it
+// cannot parse) to console_bridge as the printf format: a '%' there is read as
+// a conversion ("%n" writes through a garbage pointer; found by fuzz_urdf).
+// No number, name or type in a URDF needs a '%'; mesh file names may be
+// URL-escaped, and urdfdom does not parse them.
+void refusePercent(const TiXmlElement* e, const std::string& src) {
+  for (; e; e = e->NextSiblingElement()) {
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      if (std::string(a->Name()) == "filename") continue;
+      if (std::string(a->Value()).find('%') != std::string::npos)
+        throw ModelError(src + ": <" + escapeControlCharacters(e->Value()) + "> attribute '" +
+                         escapeControlCharacters(a->Name()) + "' = '" + escapeControlCharacters(a->Value()) +
+                         "' contains '%', which no URDF value needs (and urdfdom would read as a printf format)");
+    }
+    refusePercent(e->FirstChildElement(), src);
+  }
+}
+
 void checkJointGraph(const std::string& xml, const std::string& src) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error()) return;
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) return;
+  refusePercent(doc.FirstChildElement(), src);
   std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> (joint, parent link)
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
