@@ -55,6 +55,24 @@ void stepOk(sim::StepStatus s, const scenario::Runner& r) {
   }
 }
 
+// Times `step` (one step of the kick), restoring the settled state outside the
+// timing every kRestoreEvery steps so the robot keeps kicking from the same place.
+template <class Restore, class Step>
+void timeSteps(benchmark::State& st, const scenario::Runner& r, const Restore& restore, const Step& step) {
+  restore();
+  long n = 0;
+  for (auto _ : st) {
+    stepOk(step(), r);
+    if (++n == kRestoreEvery) {
+      st.PauseTiming();
+      restore();
+      n = 0;
+      st.ResumeTiming();
+    }
+  }
+  restore();
+}
+
 // Means (ns) of the benchmarks by name; the mean aggregate when repeated.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
@@ -113,51 +131,18 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("KICK_WORLD_STEP", [&k, restore](benchmark::State& st) {
     scenario::Runner& r = *k.runner;
     r.setExternalControl(true);  // the World alone: the commands stay where the controller left them
-    restore();
-    long n = 0;
-    for (auto _ : st) {
-      stepOk(r.world().step(), r);
-      if (++n == kRestoreEvery) {
-        st.PauseTiming();
-        restore();
-        n = 0;
-        st.ResumeTiming();
-      }
-    }
+    timeSteps(st, r, restore, [&r] { return r.world().step(); });
     r.setExternalControl(false);
-    restore();
   })->Unit(benchmark::kNanosecond);
 
   benchmark::RegisterBenchmark("KICK_RUNNER_STEP", [&k, restore](benchmark::State& st) {
     scenario::Runner& r = *k.runner;
-    restore();
-    long n = 0;
-    for (auto _ : st) {
-      stepOk(r.step(), r);
-      if (++n == kRestoreEvery) {
-        st.PauseTiming();
-        restore();
-        n = 0;
-        st.ResumeTiming();
-      }
-    }
-    restore();
+    timeSteps(st, r, restore, [&r] { return r.step(); });
   })->Unit(benchmark::kNanosecond);
 
   benchmark::RegisterBenchmark("KICK_SCENARIO_STEP", [&k, &obs, restore](benchmark::State& st) {
     scenario::Runner& r = *k.runner;
-    restore();
-    long n = 0;
-    for (auto _ : st) {
-      stepOk(r.stepObserved(obs), r);
-      if (++n == kRestoreEvery) {
-        st.PauseTiming();
-        restore();
-        n = 0;
-        st.ResumeTiming();
-      }
-    }
-    restore();
+    timeSteps(st, r, restore, [&r, &obs] { return r.stepObserved(obs); });
   })->Unit(benchmark::kNanosecond);
 
   benchmark::AddCustomContext("fulcrum_scenario", yaml);
