@@ -33,3 +33,9 @@ add_executable(fulcrum_bench_layers bench_layers.cpp)
 target_link_libraries(fulcrum_bench_layers PRIVATE fulcrum::engine fulcrum::sim fulcrum::scenario benchmark::benchmark)
 target_compile_definitions(fulcrum_bench_layers PRIVATE FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(fulcrum_bench_layers PRIVATE ${FULCRUM_WARNINGS})
+
+# What bounds each algorithm: counted instructions and flops per call under
+# callgrind, the core's clock, the trigonometry (bench/floor.py, docs/performance.md).
+add_executable(fulcrum_bench_floor floor.cpp)
+target_link_libraries(fulcrum_bench_floor PRIVATE fulcrum::engine fulcrum::robots ${CMAKE_DL_LIBS})
+target_include_directories(fulcrum_bench_floor PRIVATE ${PROJECT_SOURCE_DIR})

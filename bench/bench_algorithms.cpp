@@ -14,6 +14,9 @@
 //   CENTROIDAL  computeCentroidalMomentum(q, v)   (from scratch)
 //   CMM         centroidalMomentumMatrix(q)       (Ag, 6 x nv)
 //   CRBA_LTDL   crba(q) + factorLTDL + solveLTDL(tau)   (forward dynamics via M)
+//   RNEA_NOCOM  rnea(q, v, a) without its in-pass centroidal sums (engine_hooks.h)
+//   FK_NOMOM    forwardKinematics(q, v) without each body's momentum: poses and
+//               velocities only, the work of Pinocchio's forwardKinematics(q, v)
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -25,6 +28,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_util.h"
+#include "bench/engine_hooks.h"
 #include "fulcrum/engine/engine.h"
 #include "fulcrum/robots/urdf_loader.h"
 
@@ -148,6 +152,13 @@ void registerRobot(RobotCase* rc) {
   });
   registerOne("CMM", rc, [](const Model& m, Data& d, const fb::State& s, VecX&) {
     benchmark::DoNotOptimize(centroidalMomentumMatrix(m, d, s.q).data());
+  });
+  registerOne("RNEA_NOCOM", rc, [](const Model& m, Data& d, const fb::State& s, VecX&) {
+    benchmark::DoNotOptimize(detail::rneaWithoutCentroidal(m, d, s.q, s.v, s.a).data());
+  });
+  registerOne("FK_NOMOM", rc, [](const Model& m, Data& d, const fb::State& s, VecX&) {
+    detail::forwardKinematicsWithoutMomentum(m, d, s.q, s.v);
+    benchmark::DoNotOptimize(d.v.back());
   });
   registerOne("CRBA_LTDL", rc, [](const Model& m, Data& d, const fb::State& s, VecX& x) {
     crba(m, d, s.q);

@@ -25,6 +25,7 @@ fulcrum_add_test(test_spatial spatial_test.cpp)
 fulcrum_add_test(test_model model_test.cpp)
 fulcrum_add_test(test_analytic analytic_test.cpp)
 fulcrum_add_test(test_identities identities_test.cpp)
+target_include_directories(test_identities PRIVATE ${PROJECT_SOURCE_DIR})  # bench/engine_hooks.h
 fulcrum_add_test(test_translation translation_test.cpp)
 fulcrum_add_test(test_no_alloc no_alloc_test.cpp)
 fulcrum_add_test(test_urdf urdf_test.cpp)

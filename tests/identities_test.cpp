@@ -2,6 +2,7 @@
 // and of generated random trees (fixed and floating base).
 #include <random>
 
+#include "bench/engine_hooks.h"
 #include "test_util.h"
 
 namespace fulcrum::test {
@@ -229,6 +230,31 @@ TEST_P(Identities, EnergiesMatchDefinitions) {
     EXPECT_NEAR(kineticEnergy(m, d, q, v), ke_ref, 1e-12 * std::max(1.0, ke_ref)) << c.name;
     const Vec3 com = centerOfMass(m, d, q);
     EXPECT_NEAR(potentialEnergy(m, d, q), -m.totalMass() * m.gravity.dot(com), 1e-12) << c.name;
+  }
+}
+
+// The benchmarks' measurement hooks (bench/engine_hooks.h) do the same work as
+// the algorithms minus the centroidal part: the same torques, poses and
+// velocities, bit for bit, so what they time is what the algorithms do.
+TEST_P(Identities, MeasurementHooksMatchTheAlgorithmsBitForBit) {
+  const bool floating = GetParam();
+  for (const Case& c : allCases(floating)) {
+    const Model& m = c.model;
+    Data d(m), e(m);
+    std::mt19937_64 rng(5);
+    for (int s = 0; s < 3; ++s) {
+      const VecX q = randomConfiguration(m, rng), v = randomVector(m.nv, rng), a = randomVector(m.nv, rng);
+      const VecX tau = rnea(m, d, q, v, a);
+      const VecX tau2 = detail::rneaWithoutCentroidal(m, e, q, v, a);
+      EXPECT_EQ(tau, tau2) << c.name;
+      forwardKinematics(m, d, q, v);
+      detail::forwardKinematicsWithoutMomentum(m, e, q, v);
+      for (int i = 0; i < m.nb; ++i) {
+        EXPECT_EQ(d.oMi[i].R, e.oMi[i].R) << c.name << " body " << i;
+        EXPECT_EQ(d.oMi[i].p, e.oMi[i].p) << c.name << " body " << i;
+        EXPECT_EQ(d.v[i].m, e.v[i].m) << c.name << " body " << i;
+      }
+    }
   }
 }
 

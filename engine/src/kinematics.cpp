@@ -42,6 +42,19 @@ void forwardKinematics(const Model& m, Data& d, const VecX& q, const VecX& v) {
   detail::finishCentroidal(m, d, mc, hO);
 }
 
+namespace detail {
+// Measurement hook (bench/engine_hooks.h), not API: the poses and velocities
+// of forwardKinematics(q, v) without each body's momentum and the CoM sums,
+// the work of Pinocchio's forwardKinematics(q, v) (docs/performance.md).
+void forwardKinematicsWithoutMomentum(const Model& m, Data& d, const VecX& q, const VecX& v) {
+  Motion vJ;
+  for (int i = 0; i < m.nb; ++i) {
+    detail::poseStep(m, d, i, q);
+    detail::velocityStep(m, d, i, v, vJ);
+  }
+}
+}  // namespace detail
+
 void forwardKinematics(const Model& m, Data& d, const VecX& q, const VecX& v, const VecX& a) {
   detail::checkData(m, d, "forwardKinematics");
   detail::checkQ(m, "forwardKinematics", q);

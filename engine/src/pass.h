@@ -19,6 +19,15 @@
 #include "fulcrum/engine/data.h"
 #include "fulcrum/engine/model.h"
 
+// The per-body steps are inlined into each algorithm's loop (the compiler would
+// otherwise call them: they are large), so the loop keeps the model's arrays
+// in registers across the steps.
+#if defined(__GNUC__)
+#define FULCRUM_STEP inline __attribute__((always_inline))
+#else
+#define FULCRUM_STEP inline
+#endif
+
 namespace fulcrum::detail {
 
 // a x e_k.
@@ -81,7 +90,7 @@ inline bool isRevolute(JointType t) { return t == JointType::Revolute || t == Jo
 // World rotation oMi[i].R, position ri[i] relative to data.origin (and the
 // world oMi[i].p), world motion subspace S of body i (parent already done).
 // Body 0 sets data.origin.
-inline void poseStep(const Model& m, Data& d, int i, const VecX& q) {
+FULCRUM_STEP void poseStep(const Model& m, Data& d, int i, const VecX& q) {
   const int p = m.parent[i];
   Transform& O = d.oMi[i];
   Vec3& r = d.ri[i];
@@ -142,7 +151,7 @@ inline void poseStep(const Model& m, Data& d, int i, const VecX& q) {
 }
 
 // Spatial inertia of body i in world axes about data.origin (needs the pose).
-inline void worldInertia(const Model& m, const Data& d, int i, SpatialInertia& Y) {
+FULCRUM_STEP void worldInertia(const Model& m, const Data& d, int i, SpatialInertia& Y) {
   const Inertia& Ib = m.inertia[i];
   const Mat3& R = d.oMi[i].R;
   Vec3 c;
@@ -159,7 +168,7 @@ inline void worldInertia(const Model& m, const Data& d, int i, SpatialInertia& Y
 }
 
 // Velocity of body i (world axes about the origin) and vJ = S qd.
-inline void velocityStep(const Model& m, Data& d, int i, const VecX& v, Motion& vJ) {
+FULCRUM_STEP void velocityStep(const Model& m, Data& d, int i, const VecX& v, Motion& vJ) {
   const int p = m.parent[i];
   if (m.jtype[i] == JointType::Free) {
     vJ.m.noalias() = d.S0 * v.segment<6>(m.v_idx[i]);
@@ -175,7 +184,7 @@ inline void velocityStep(const Model& m, Data& d, int i, const VecX& v, Motion& 
 
 // Momentum of body i about the origin, [L; P], from its mass, CoM and
 // rotational inertia (no 6x6 matrix is formed). Adds m c to mc.
-inline Force bodyMomentum(const Model& m, const Data& d, int i, Vec3& mc) {
+FULCRUM_STEP Force bodyMomentum(const Model& m, const Data& d, int i, Vec3& mc) {
   const Inertia& Ib = m.inertia[i];
   const Mat3& R = d.oMi[i].R;
   const Motion& V = d.v[i];

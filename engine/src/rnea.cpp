@@ -10,7 +10,9 @@ namespace {
 // Body-coordinate RNEA (RBDA Table 5.1): no world inertias are formed, the body
 // inertias are constant. The centroidal sums are accumulated in the backward
 // pass (subtree momentum and first mass moment, transformed to the parent),
-// so they come with no extra traversal.
+// so they come with no extra traversal. Without them (Centroidal = false) the
+// passes are RBDA's alone: the measurement of what the sums cost.
+template <bool Centroidal>
 const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, const VecX* a,
                      const std::vector<Force>* fext) {
   const Vec3 g = m.gravity;
@@ -81,7 +83,7 @@ const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, cons
       fi.m.head<3>().noalias() -= R.transpose() * F.ang();
       fi.m.tail<3>().noalias() -= R.transpose() * F.lin();
     }
-    d.mcs[i] = Y.h;
+    if constexpr (Centroidal) d.mcs[i] = Y.h;
   }
   Vec3 mc = Vec3::Zero();
   Force hO;
@@ -100,9 +102,11 @@ const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, cons
     const int p = m.parent[i];
     if (p >= 0) {
       d.f[p] += X.act(fi);
-      d.mcs[p] += X.R * d.mcs[i] + m.subtree_mass[i] * X.p;
-      if (v) d.hs[p] += X.act(d.hs[i]);
-    } else {
+      if constexpr (Centroidal) {
+        d.mcs[p] += X.R * d.mcs[i] + m.subtree_mass[i] * X.p;
+        if (v) d.hs[p] += X.act(d.hs[i]);
+      }
+    } else if constexpr (Centroidal) {
       // A root: world axes about data.origin (body 0's origin), so only a
       // rotation for body 0, whatever its distance from the world origin.
       const Transform Xo(X.R, i == 0 ? Vec3::Zero() : Vec3(X.p - d.origin));
@@ -110,10 +114,12 @@ const VecX& rneaImpl(const Model& m, Data& d, const VecX& q, const VecX* v, cons
       if (v) hO += Xo.act(d.hs[i]);
     }
   }
-  if (v) {
-    detail::finishCentroidal(m, d, mc, hO);
-  } else {
-    detail::finishCom(m, d, mc);
+  if constexpr (Centroidal) {
+    if (v) {
+      detail::finishCentroidal(m, d, mc, hO);
+    } else {
+      detail::finishCom(m, d, mc);
+    }
   }
   return d.tau;
 }
@@ -127,20 +133,28 @@ const VecX& rnea(const Model& m, Data& d, const VecX& q, const VecX& v, const Ve
   detail::checkV(m, "rnea", "v", v);
   detail::checkV(m, "rnea", "a", a);
   detail::checkFext(m, "rnea", fext);
-  return rneaImpl(m, d, q, &v, &a, fext);
+  return rneaImpl<true>(m, d, q, &v, &a, fext);
 }
 
 const VecX& nonLinearEffects(const Model& m, Data& d, const VecX& q, const VecX& v) {
   detail::checkData(m, d, "nonLinearEffects");
   detail::checkQ(m, "nonLinearEffects", q);
   detail::checkV(m, "nonLinearEffects", "v", v);
-  return rneaImpl(m, d, q, &v, nullptr, nullptr);
+  return rneaImpl<true>(m, d, q, &v, nullptr, nullptr);
 }
 
 const VecX& generalizedGravity(const Model& m, Data& d, const VecX& q) {
   detail::checkData(m, d, "generalizedGravity");
   detail::checkQ(m, "generalizedGravity", q);
-  return rneaImpl(m, d, q, nullptr, nullptr, nullptr);
+  return rneaImpl<true>(m, d, q, nullptr, nullptr, nullptr);
 }
+
+namespace detail {
+// Measurement hook (bench/engine_hooks.h), not API: rnea(q, v, a) without the
+// in-pass centroidal sums, to cost them (docs/performance.md).
+const VecX& rneaWithoutCentroidal(const Model& m, Data& d, const VecX& q, const VecX& v, const VecX& a) {
+  return rneaImpl<false>(m, d, q, &v, &a, nullptr);
+}
+}  // namespace detail
 
 }  // namespace fulcrum
