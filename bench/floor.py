@@ -13,6 +13,8 @@ every executed instruction of the engine library is looked up in
   fp_div     divide and square root
   flops      floating-point operations (a packed instruction counts 2)
   mem        instructions with a memory operand (loads and stores)
+  moves      register and memory moves and shuffles (mov*, unpck*, shuf*):
+             SSE2's two-operand form copies a register before most operations
 
 Counts do not depend on the machine's load (callgrind counts, not seconds).
 With --times RUN.json (Google Benchmark JSON of fulcrum_bench_algorithms, the
@@ -23,7 +25,9 @@ minimum over its entries is used) and the clock measured by
   IPC        instr / (ns x GHz): instructions retired per cycle
   flop_floor flops at this core's peak for SSE2 doubles without FMA (two
              2-wide add and two 2-wide multiply pipes: 8 flops a cycle), ns
-  trig       joints x the measured time of one sin + cos pair, ns
+  trig       joints x the measured time of one libm sin + cos pair, ns, when
+             the joints' trigonometry runs in libm (the engine's own sinCos is
+             engine code: its flops are in the flop count)
   floor      flop_floor + trig; ns / floor says how close the code is to it
   issue      instr / 6 (Zen 3 dispatches at most 6 instructions a cycle), ns:
              the bound of this instruction stream at the front end
@@ -143,7 +147,7 @@ def classify(costs, engine, calls):
         _disasm_cache[engine] = disassemble(os.path.realpath(engine))
     table = _disasm_cache[engine]
     real_engine = os.path.realpath(engine)
-    s = dict(instr=0, libm=0, fp_add=0, fp_mul=0, fp_div=0, flops=0, mem=0, engine=0, unknown=0)
+    s = dict(instr=0, libm=0, fp_add=0, fp_mul=0, fp_div=0, flops=0, mem=0, moves=0, engine=0, unknown=0)
     for (ob, addr), ir in costs.items():
         s["instr"] += ir
         if ob and "libm" in os.path.basename(ob):
@@ -162,6 +166,8 @@ def classify(costs, engine, calls):
             elif mn in DIV:
                 s["fp_div"] += ir
             s["flops"] += ir * flops_of(mn)
+            if mn.startswith(("mov", "unpck", "shuf", "pshuf")):
+                s["moves"] += ir
             if mem:
                 s["mem"] += ir
     return {k: v / calls for k, v in s.items()}
@@ -219,7 +225,7 @@ def main():
             s = classify(costs, engine, args.calls)
             row = dict(robot=robot, algo=algo, nb=nb, joints=joints, **s)
             row["flop_floor_ns"] = s["flops"] / 8.0 / ghz
-            row["trig_ns"] = joints * sincos
+            row["trig_ns"] = joints * sincos if s["libm"] > joints else 0.0
             row["floor_ns"] = row["flop_floor_ns"] + row["trig_ns"]
             row["issue_ns"] = s["instr"] / 6.0 / ghz
             t = times.get((robot, algo))
@@ -229,13 +235,13 @@ def main():
                 row["x_floor"] = t / row["floor_ns"]
             rows.append(row)
     hdr = ("| robot | algorithm | nb | instr / call | of which libm | FP add / mul / div | flops (per body) "
-           "| mem ops | ns | IPC | floor ns (flops + trig) | ns ÷ floor | issue bound ns |")
+           "| mem ops | moves | ns | IPC | floor ns (flops + trig) | ns ÷ floor | issue bound ns |")
     print(hdr)
-    print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
+    print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
     for r in rows:
-        print("| %s | %s | %d | %.0f | %.0f | %.0f / %.0f / %.0f | %.0f (%.0f) | %.0f | %s | %s | %.0f + %.0f = %.0f | %s | %.0f |" % (
+        print("| %s | %s | %d | %.0f | %.0f | %.0f / %.0f / %.0f | %.0f (%.0f) | %.0f | %.0f | %s | %s | %.0f + %.0f = %.0f | %s | %.0f |" % (
             r["robot"], r["algo"], r["nb"], r["instr"], r["libm"], r["fp_add"], r["fp_mul"], r["fp_div"],
-            r["flops"], r["flops"] / r["nb"], r["mem"],
+            r["flops"], r["flops"] / r["nb"], r["mem"], r["moves"],
             "%.0f" % r["ns"] if "ns" in r else "–", "%.2f" % r["ipc"] if "ipc" in r else "–",
             r["flop_floor_ns"], r["trig_ns"], r["floor_ns"],
             "%.1f" % r["x_floor"] if "x_floor" in r else "–", r["issue_ns"]))

@@ -9,7 +9,11 @@ minimum of 3 rounds). YARDSTICK_NS: ../shared/perf/yardstick.cpp timed on this
 machine; the peer table (../shared/perf/README.md, measured with a yardstick
 of 1715 ns) is multiplied by YARDSTICK_NS / 1715. Prints a markdown table:
 Fulcrum ns, best peer (scaled), Fulcrum / best, the target ratio and whether
-it is met.
+it is met. Two more rows per robot compare the same work as the peers': RNEA
+without its in-pass centroidal sums (RNEA_NOCOM; the peers' rnea computes
+none) and FK without each body's momentum (FK_NOMOM; Pinocchio's
+forwardKinematics(q, v) computes poses and velocities only), against the same
+peer cell and target.
 """
 import json
 import sys
@@ -26,6 +30,8 @@ PEERS = {
     "h1": {"ABA": (4498, "Pinocchio/clang"), "RNEA": (1862, "RBDL"), "CRBA": (1576, "Pinocchio/clang"),
            "CENTROIDAL": (1592, "Pinocchio/clang"), "FK": (1034, "Pinocchio/clang")},
 }
+# Benchmarks doing the peers' work of a cell (bench/engine_hooks.h).
+LIKE_FOR_LIKE = {"RNEA": "RNEA_NOCOM", "FK": "FK_NOMOM"}
 TARGET = {"ABA": 0.5, "RNEA": 0.75, "CRBA": 0.75, "CENTROIDAL": 0.75, "FK": 0.9}
 
 
@@ -51,6 +57,12 @@ def main():
             r = best[name] / peer
             print(f"| {robot} | {algo} | {best[name]:.0f} | {peer:.0f} {who} | {r:.2f} | ≤ {TARGET[algo]} | "
                   f"{'yes' if r <= TARGET[algo] else 'no'} |")
+            like = LIKE_FOR_LIKE.get(algo)
+            if like and f"{like}/{robot}" in best:
+                t = best[f"{like}/{robot}"]
+                r = t / peer
+                print(f"| {robot} | {like} (the peers' work) | {t:.0f} | {peer:.0f} {who} | {r:.2f} | "
+                      f"≤ {TARGET[algo]} | {'yes' if r <= TARGET[algo] else 'no'} |")
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ endfunction()
 
 # Engine tests (one file per algorithm family).
 fulcrum_add_test(test_spatial spatial_test.cpp)
+fulcrum_add_test(test_sincos sincos_test.cpp)
 fulcrum_add_test(test_model model_test.cpp)
 fulcrum_add_test(test_analytic analytic_test.cpp)
 fulcrum_add_test(test_identities identities_test.cpp)

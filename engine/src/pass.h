@@ -18,6 +18,7 @@
 
 #include "fulcrum/engine/data.h"
 #include "fulcrum/engine/model.h"
+#include "fulcrum/engine/sincos.h"
 
 // The per-body steps are inlined into each algorithm's loop (the compiler would
 // otherwise call them: they are large), so the loop keeps the model's arrays
@@ -56,7 +57,8 @@ inline Transform localPose(const Model& m, int i, const VecX& q) {
     case JointType::Revolute:
     case JointType::Continuous: {
       const double qi = q[m.q_idx[i]];
-      const double s = std::sin(qi), c = std::cos(qi);
+      double s, c;
+      sinCos(qi, s, c);
       const int k = m.axis_index[i];
       if (k >= 0) {
         rotateColumns(Xt.R, k, m.axis_sign[i] * s, c, X.R);
@@ -102,7 +104,8 @@ FULCRUM_STEP void poseStep(const Model& m, Data& d, int i, const VecX& q) {
     if (isRevolute(jt) && k >= 0) {
       // oMi.R = (oMp.R Xtree.R) Rot(e_k, q): two columns mix.
       const double qi = q[m.q_idx[i]];
-      const double s = std::sin(qi), c = std::cos(qi);
+      double s, c;
+      sinCos(qi, s, c);
       if (m.xtree_rot_identity[i]) {
         rotateColumns(P.R, k, m.axis_sign[i] * s, c, O.R);
       } else {
