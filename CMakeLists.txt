@@ -109,6 +109,8 @@ file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share/fulcrum/robots ${PROJECT_BINARY_
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/robots/models ${PROJECT_BINARY_DIR}/share/fulcrum/robots/models SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_BINARY_DIR}/share/fulcrum/scenarios SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scripts/plot_run.py ${PROJECT_BINARY_DIR}/share/fulcrum/scripts/plot_run.py SYMBOLIC)
+# fulcrum view: the page template, its modules and viewer/node_modules (npm ci).
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/viewer ${PROJECT_BINARY_DIR}/share/fulcrum/viewer SYMBOLIC)
 
 if(FULCRUM_INSTALL)
   include(FulcrumInstall)

@@ -19,7 +19,13 @@ PACKAGES=(
   # Peer engines for bench/peers (docs/peers.md); each is optional at configure time.
   libdart-dev libdart-utils-urdf-dev libbullet-dev libbullet-extras-dev
   libsimbody-dev liborocos-kdl-dev libkdl-parser-dev libode-dev
+  # fulcrum view (docs/viewer.md): its browser tests drive Debian's chromium.
+  # Node 20 and npm are used when present; else Debian's nodejs and npm.
+  chromium
 )
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -34,6 +40,16 @@ if [ "${#missing[@]}" -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -y -q
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# The viewer's JavaScript libraries (three.js, uPlot; puppeteer-core for the
+# browser tests), pinned by viewer/package-lock.json. `npm ci` only when
+# node_modules is missing or older than the lock file.
+VIEWER_DIR="$FULCRUM_ROOT/viewer"
+if [ ! -f "$VIEWER_DIR/node_modules/.package-lock.json" ] ||
+   [ "$VIEWER_DIR/package-lock.json" -nt "$VIEWER_DIR/node_modules/.package-lock.json" ]; then
+  echo "fulcrum: installing the viewer's npm packages (npm ci in viewer/)"
+  (cd "$VIEWER_DIR" && npm ci --no-audit --no-fund)
 fi
 
 JOBS="$(nproc 2>/dev/null || echo 2)"

@@ -9,6 +9,7 @@
 
 #include "fulcrum/io/log.h"
 #include "common.h"
+#include "view_command.h"
 #include "fulcrum/scenario/scenario.h"
 
 namespace fulcrum::cli {
@@ -56,6 +57,7 @@ RunCommand::RunCommand(CLI::App& app) {
   cmd_->add_flag("-q,--quiet", quiet_, "Print nothing on success (no summary, no progress bar)");
   cmd_->add_option("--duration", duration_, "Simulated time [s] instead of the scenario's")->check(CLI::PositiveNumber);
   cmd_->add_flag("--figures", figures_, "Draw the figures (scripts/plot_run.py, needs python3-matplotlib)");
+  cmd_->add_flag("--view", view_, "Write view.html, the 3D replay page (fulcrum view, docs/viewer.md)");
   cmd_->add_option("--checkpoint-at", checkpoint_at_, "Save the state after step K (K = 0: the initial state)")
       ->check(CLI::NonNegativeNumber);
   cmd_->add_option("--checkpoint", checkpoint_, "Checkpoint file written at --checkpoint-at (atomically)");
@@ -103,6 +105,13 @@ int RunCommand::run() const {
       if (res.checkpoint_written) std::cout << "checkpoint " << checkpoint_ << " at step " << checkpoint_at_ << "\n";
     }
     if (res.error.empty() && (figures_ || spec.outputs.figures)) figures(opt.out_dir, quiet_);
+    if (view_) {
+      ViewOptions vo;
+      vo.run = opt.out_dir;
+      const ViewResult vr = writeView(vo);
+      for (const std::string& w : vr.warnings) std::cerr << "fulcrum: warning: " << oneLine(w) << "\n";
+      if (!quiet_) std::cout << "wrote " << vr.path << "\n";
+    }
     if (!res.error.empty()) {
       std::string msg = spec.source + ": " + oneLine(res.error) + " (the outputs in " + opt.out_dir + " hold the " +
                         std::to_string(res.last_step - res.first_step + 1) + " steps before)";

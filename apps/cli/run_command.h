@@ -3,7 +3,8 @@
 // runs a YAML scenario (docs/scenarios.md) and writes DIR/run.flog,
 // signals.csv, sticks.csv and summary.json; with --figures also the PNG
 // figures of scripts/plot_run.py; a checkpoint after step K; or starts from a
-// checkpoint. A run that diverges writes its outputs and exits 1.
+// checkpoint; with --view also DIR/view.html (fulcrum view, docs/viewer.md).
+// A run that diverges writes its outputs and exits 1.
 #pragma once
 
 #include <string>
@@ -23,7 +24,7 @@ class RunCommand {
  private:
   CLI::App* cmd_;
   std::string scenario_, out_;
-  bool quiet_ = false, figures_ = false;
+  bool quiet_ = false, figures_ = false, view_ = false;
   double duration_ = 0.0;
   long checkpoint_at_ = -1;
   std::string checkpoint_, resume_;

@@ -1,5 +1,6 @@
 #include "fulcrum/robots/urdf_loader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -251,6 +252,91 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
     const std::string w = e.what();
     if (w.rfind(src, 0) == 0) throw;
     throw ModelError(src + ": " + w);
+  }
+  return out;
+}
+
+std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::string& src) {
+  checkJointGraph(xml, src);
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  std::string errors;
+  {
+    std::lock_guard<std::mutex> lock(parserMutex());
+    Collector collector;
+    console_bridge::useOutputHandler(&collector);
+    try {
+      urdf_model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      collector.errors += std::string(collector.errors.empty() ? "" : "; ") + e.what();
+      urdf_model.reset();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    errors = collector.errors;
+  }
+  if (!urdf_model || !errors.empty())
+    throw ModelError(src + ": invalid URDF: " + (errors.empty() ? std::string("parser failed") : trimmed(errors)));
+  std::vector<LinkVisuals> out;
+  // Links in name order (urdfdom keeps them in a map): deterministic output.
+  for (const auto& [name, lp] : urdf_model->links_) {
+    if (!lp) continue;
+    LinkVisuals lv;
+    lv.link = name;
+    const auto [inertia, frame] = linkInertia(*lp, src);
+    lv.mass = inertia.m;
+    lv.inertial_frame = frame;
+    lv.inertia = inertia.Ic;
+    for (const auto& vp : lp->visual_array) {
+      if (!vp || !vp->geometry) continue;
+      if (!finitePose(vp->origin)) throw ModelError(src + ": link '" + name + "': visual origin is not finite");
+      VisualShape v;
+      v.origin = toTransform(vp->origin);
+      const urdf::Geometry& g = *vp->geometry;
+      switch (g.type) {
+        case urdf::Geometry::BOX: {
+          const auto& b = static_cast<const urdf::Box&>(g);
+          v.kind = VisualShape::Kind::Box;
+          v.size = toVec(b.dim);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& c = static_cast<const urdf::Cylinder&>(g);
+          v.kind = VisualShape::Kind::Cylinder;
+          v.size = Vec3(c.radius, c.length, 0.0);
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto& sp = static_cast<const urdf::Sphere&>(g);
+          v.kind = VisualShape::Kind::Sphere;
+          v.size = Vec3(sp.radius, 0.0, 0.0);
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& m = static_cast<const urdf::Mesh&>(g);
+          v.kind = VisualShape::Kind::Mesh;
+          v.mesh_filename = m.filename;
+          v.mesh_scale = toVec(m.scale);
+          break;
+        }
+        default: continue;
+      }
+      if (!v.size.allFinite() || !v.mesh_scale.allFinite())
+        throw ModelError(src + ": link '" + name + "': visual geometry is not finite");
+      urdf::MaterialSharedPtr mat = vp->material;
+      if (!mat && !vp->material_name.empty()) mat = urdf_model->getMaterial(vp->material_name);
+      if (mat) {
+        const urdf::Color& c = mat->color;
+        const double rgba[4] = {c.r, c.g, c.b, c.a};
+        bool ok = true;
+        for (double x : rgba) ok = ok && std::isfinite(x);
+        // urdfdom's default colour is all zeros: a material with only a texture.
+        if (ok && (c.r != 0 || c.g != 0 || c.b != 0 || c.a != 0)) {
+          v.has_color = true;
+          for (int k = 0; k < 4; ++k) v.rgba[k] = std::clamp(rgba[k], 0.0, 1.0);
+        }
+      }
+      lv.shapes.push_back(std::move(v));
+    }
+    out.push_back(std::move(lv));
   }
   return out;
 }

@@ -48,3 +48,33 @@ inline Model loadUrdf(const std::string& path, bool floating = false) {
 }
 
 }  // namespace fulcrum::robots
+
+namespace fulcrum::robots {
+
+// One <visual> of a link, as written in the URDF (for viewers: fulcrum view).
+struct VisualShape {
+  enum class Kind { Box, Cylinder, Sphere, Mesh };
+  Kind kind = Kind::Box;
+  Transform origin;               // the visual's frame in the link frame
+  Vec3 size = Vec3::Zero();       // box: full extents; cylinder: (radius, length, 0) along z; sphere: (radius, 0, 0)
+  std::string mesh_filename;      // mesh: the filename attribute as written (package://, file:// or relative)
+  Vec3 mesh_scale = Vec3::Ones();
+  bool has_color = false;         // a <material> with a <color> (inline or by name)
+  double rgba[4] = {0.7, 0.7, 0.7, 1.0};
+};
+
+// A link's visuals and its <inertial> as written (a viewer draws a box from
+// the inertia when a link has no visual, or its mesh cannot be read).
+struct LinkVisuals {
+  std::string link;
+  std::vector<VisualShape> shapes;   // file order
+  double mass = 0.0;                 // 0 without <inertial>
+  Transform inertial_frame;          // <inertial><origin> in the link frame
+  Mat3 inertia = Mat3::Zero();       // about the CoM, in the inertial frame
+};
+
+// Every link of the URDF (by name) with its <visual> elements. The text must
+// be a URDF that loadUrdfString accepts. Throws ModelError("<source>: ...").
+std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::string& source_name);
+
+}  // namespace fulcrum::robots
