@@ -126,3 +126,22 @@ fulcrum_add_test(test_urdf_policy urdf_policy_test.cpp)
 fulcrum_add_test(test_faults fault_test.cpp)
 add_dependencies(test_faults fulcrum)
 target_compile_definitions(test_faults PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# fulcrum view (docs/viewer.md): the command's inputs and outputs (node, no
+# browser), and the page in Debian's chromium headless (skipped, exit 77, only
+# when chromium cannot start). Both need viewer/node_modules (npm ci, run by
+# scripts/setup.sh).
+find_program(FULCRUM_NODE node)
+if(FULCRUM_NODE)
+  add_test(NAME viewer.cli
+    COMMAND ${FULCRUM_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/cli_test.mjs --fulcrum $<TARGET_FILE:fulcrum>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_cli --repo ${PROJECT_SOURCE_DIR} --shared ${FULCRUM_SHARED_ROBOTS})
+  add_test(NAME viewer.browser
+    COMMAND ${FULCRUM_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/browser_test.mjs --fulcrum $<TARGET_FILE:fulcrum>
+            --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser --repo ${PROJECT_SOURCE_DIR}
+            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser_kick.png)
+  set_tests_properties(viewer.cli PROPERTIES TIMEOUT 600)
+  set_tests_properties(viewer.browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+else()
+  message(STATUS "node not found: the viewer tests (viewer.cli, viewer.browser) are not registered (scripts/setup.sh installs nodejs)")
+endif()

@@ -511,7 +511,8 @@ ViewResult writeView(const ViewOptions& opt) {
 
   Data data(model);
   VecX q(model.nq);
-  std::vector<float> frame_t, link_pose, ground_pose, sole_pose, force, com, zmp;
+  std::vector<double> frame_t;
+  std::vector<float> link_pose, ground_pose, sole_pose, force, com, zmp;
   std::vector<std::int32_t> frame_rec;
   std::vector<std::uint8_t> contact, zmp_valid;
   const std::shared_ptr<const sim::Ground> ground = runner->ground();
@@ -523,7 +524,7 @@ ViewResult writeView(const ViewOptions& opt) {
     if (!q.allFinite()) throw InputError(log_str + ": record " + std::to_string(i) + ": q is not finite");
     centerOfMass(model, data, q);  // forwardKinematics(q) + data.com
     updateFramePlacements(model, data);
-    frame_t.push_back(static_cast<float>(t));
+    frame_t.push_back(t);
     frame_rec.push_back(static_cast<std::int32_t>(i));
     for (int f : link_frames) {
       pushPose(link_pose, data.oMf[static_cast<std::size_t>(f)]);

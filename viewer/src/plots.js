@@ -43,9 +43,7 @@ export function createPlots(container, plots, onSeek) {
 
   function resize() {
     const width = Math.max(300, container.clientWidth - 16);
-    for (const { u, line } of items) {
-      u.setSize({ width, height: 190 });
-      }
+    for (const { u } of items) u.setSize({ width, height: 190 });
   }
 
   return { setTime, resize, items };

@@ -136,6 +136,11 @@ export function createScene(container, data) {
     pointCount += points.length;
     scene.add(g);
     const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.1, 0xffdc00);
+    // Drawn over the robot: the force acts under the foot, inside the leg's silhouette.
+    arrow.line.material.depthTest = false;
+    arrow.cone.material.depthTest = false;
+    arrow.line.renderOrder = 4;
+    arrow.cone.renderOrder = 4;
     scene.add(arrow);
     return { group: g, points, first, arrow, local: sole.points };
   });

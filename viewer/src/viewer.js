@@ -13,7 +13,7 @@ function decode(b64, Type) {
 
 function load() {
   const d = JSON.parse(document.getElementById('fulcrum-data').textContent);
-  d.frame_t = decode(d.frame_t, Float32Array);
+  d.frame_t = decode(d.frame_t, Float64Array);
   d.frame_record = decode(d.frame_record, Int32Array);
   d.link_pose = decode(d.link_pose, Float32Array);
   d.ground.pose = decode(d.ground.pose, Float32Array);
@@ -104,16 +104,16 @@ export function start() {
 
   let frame = 0, time = tFirst, playing = false, speed = 1, lastWall = null, lastHash = 0;
 
-  // The last frame at or before t.
+  // The frame nearest to t.
   function frameAt(t) {
     let lo = 0, hi = F - 1;
     if (t <= d.frame_t[0]) return 0;
     if (t >= d.frame_t[hi]) return hi;
-    while (lo < hi) {
+    while (lo < hi) {  // the last frame at or before t
       const mid = (lo + hi + 1) >> 1;
-      if (d.frame_t[mid] <= t + 1e-7) lo = mid; else hi = mid - 1;
+      if (d.frame_t[mid] <= t) lo = mid; else hi = mid - 1;
     }
-    return lo;
+    return lo + 1 < F && d.frame_t[lo + 1] - t < t - d.frame_t[lo] ? lo + 1 : lo;
   }
 
   function writeHash() {
@@ -219,6 +219,8 @@ export function start() {
     tFirst: d.t_first,
     records: d.records,
     scenario: d.scenario,
+    linkNames: d.links.map((l) => l.name),
+    readyAt: performance.now(),
     get time() { return d.frame_t[frame]; },
     get frame() { return frame; },
     get playing() { return playing; },
