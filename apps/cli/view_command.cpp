@@ -390,8 +390,7 @@ ViewResult writeView(const ViewOptions& opt) {
   json links = json::array(), meshes = json::array();
   std::vector<int> link_frames;
   std::map<std::string, int> mesh_index;  // resolved path -> index in meshes
-  double mass_no_visual = 0.0;
-  std::vector<std::string> no_visual;
+  std::vector<std::string> no_visual, mesh_problems;
   for (int f = 0; f < static_cast<int>(model.frames.size()); ++f) {
     const Frame& fr = model.frames[static_cast<std::size_t>(f)];
     if (fr.kind != Frame::Kind::Link) continue;
@@ -455,7 +454,7 @@ ViewResult writeView(const ViewOptions& opt) {
           }
           if (!why.empty()) {
             const bool boxed = inertiaBox(why);
-            res.warnings.push_back(model_path + ": link '" + fr.name + "': " + why + (boxed ? "; drawn as a box from its inertia" : "; the link is massless: not drawn"));
+            mesh_problems.push_back("link '" + fr.name + "': " + why + (boxed ? " (a box from its inertia)" : " (massless: not drawn)"));
             drawn = drawn || boxed;
             continue;
           }
@@ -466,10 +465,18 @@ ViewResult writeView(const ViewOptions& opt) {
     }
     if (!drawn && (!lv || lv->shapes.empty()) && inertiaBox("no <visual>")) {
       no_visual.push_back(fr.name);
-      mass_no_visual += lv->mass;
     }
     links.push_back(link);
     link_frames.push_back(f);
+  }
+  // On stderr one line for all the meshes that could not be drawn; the page lists each.
+  std::vector<std::string> page_warnings = res.warnings;
+  for (const std::string& m : mesh_problems) page_warnings.push_back(model_path + ": " + m);
+  if (!mesh_problems.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < mesh_problems.size() && i < 3; ++i) list += (i ? "; " : "") + mesh_problems[i];
+    if (mesh_problems.size() > 3) list += "; and " + std::to_string(mesh_problems.size() - 3) + " more (listed in the page)";
+    res.warnings.push_back(model_path + ": " + std::to_string(mesh_problems.size()) + " mesh visual(s) not drawn as meshes: " + list);
   }
   if (!no_visual.empty()) {
     std::string list;
@@ -477,6 +484,7 @@ ViewResult writeView(const ViewOptions& opt) {
     if (no_visual.size() > 6) list += ", ...";
     res.warnings.push_back(model_path + ": " + std::to_string(no_visual.size()) + " link(s) without <visual> (" + list +
                            ") drawn as boxes from their inertia");
+    page_warnings.push_back(res.warnings.back());
   }
 
   // ---- frames ----
@@ -707,7 +715,7 @@ ViewResult writeView(const ViewOptions& opt) {
       {"extent", {zmin, zmax}},
       {"floating", runner->spec().floating},
       {"summary", summary},
-      {"warnings", res.warnings},
+      {"warnings", page_warnings},
       {"links", links},
       {"meshes", meshes},
       {"frame_t", b64(frame_t)},

@@ -126,3 +126,34 @@ export async function startBrowser() {
     return { browser: null, why: `${exe} did not start: ${String(e.message).split('\n')[0]}` };
   }
 }
+
+// A 0.3 s fall under gravity of each robot in ../shared/robots, as scenario
+// files written into `work`: soles on the feet (the foot link's frame) of the
+// legged robots, resting on the ground at t = 0; the arm and the double
+// pendulum hang from their fixed base. [{robot, scenario}] or {robot, why}.
+const FEET = {
+  atlas: ['l_foot', 'r_foot'], g1: ['left_ankle_roll_link', 'right_ankle_roll_link'], h1: ['left_ankle_link', 'right_ankle_link'],
+  icub: ['l_sole', 'r_sole'], nao: ['l_sole', 'r_sole'], solo12: ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT'],
+  double_pendulum: null, panda: null,
+};
+export function sharedRobotScenarios(shared, work) {
+  const out = [];
+  for (const robot of fs.readdirSync(shared).filter((x) => fs.statSync(path.join(shared, x)).isDirectory()).sort()) {
+    const urdf = fs.readdirSync(path.join(shared, robot)).find((x) => x.endsWith('.urdf'));
+    if (!urdf) continue;
+    if (!(robot in FEET)) { out.push({ robot, why: 'no feet listed for it in viewer/test/lib.mjs' }); continue; }
+    const feet = FEET[robot];
+    const small = robot === 'solo12' || robot === 'nao';
+    const lines = [`name: fall_${robot}`, 'robot:', `  urdf: ${path.join(shared, robot, urdf)}`, `  floating: ${feet ? 'true' : 'false'}`,
+      'physics: {dt: 0.0005, duration: 0.3}'];
+    if (feet) {
+      lines.push('contact:', '  soles:');
+      for (const foot of feet) lines.push(`    - {frame: ${foot}, length: ${small ? 0.04 : 0.2}, width: ${small ? 0.03 : 0.1}}`);
+      lines.push('initial: {settle: true}');
+    }
+    const scenario = path.join(work, `fall_${robot}.yaml`);
+    fs.writeFileSync(scenario, lines.join('\n') + '\n');
+    out.push({ robot, scenario });
+  }
+  return out;
+}

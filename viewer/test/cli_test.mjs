@@ -1,0 +1,187 @@
+// `fulcrum view` without a browser (docs/viewer.md): bad input (one clear
+// line, exit 1, no page written), meshes found and not found, --signals, the
+// page size of 10 s of the humanoid, every scenario in scenarios/ and a short
+// fall of each robot in ../shared/robots (skipped, saying so, when absent).
+//
+//   node cli_test.mjs --fulcrum BIN --work DIR --repo SRC --shared ROBOTS
+import fs from 'node:fs';
+import path from 'node:path';
+import { Tally, args, mustRun, run, sharedRobotScenarios } from './lib.mjs';
+
+const a = args(process.argv);
+const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
+const T = new Tally();
+fs.rmSync(work, { recursive: true, force: true });
+fs.mkdirSync(work, { recursive: true });
+
+function pageData(file) {
+  const html = fs.readFileSync(file, 'utf8');
+  const open = '<script type="application/json" id="fulcrum-data">';
+  const i = html.indexOf(open);
+  const j = html.indexOf('</script>', i);
+  return JSON.parse(html.slice(i + open.length, j));
+}
+
+function leftovers(dir) {
+  return fs.existsSync(dir) ? fs.readdirSync(dir).filter((f) => f.includes('.html')) : [];
+}
+
+// One clear line on stderr, exit 1, no page (nor its .tmp) left.
+function bad(name, argv, pattern, outDir) {
+  const r = run(fulcrum, argv);
+  const lines = r.stderr.trim().split('\n').filter((l) => l.startsWith('fulcrum: error:'));
+  const left = outDir ? leftovers(outDir) : [];
+  T.check(`${name}: exit 1 with one error line`, r.status === 1 && lines.length === 1 && pattern.test(lines[0]),
+    `exit ${r.status}: ${r.stderr.trim().split('\n').slice(-1)[0]}`);
+  if (outDir) T.check(`${name}: no page written`, left.length === 0, left.join(' '));
+}
+
+// A small run of the humanoid (its signals.csv, summary.json, run.flog).
+const kick = path.join(work, 'kick');
+mustRun(fulcrum, ['run', path.join(repo, 'scenarios/humanoid_kick.yaml'), '--out', kick, '--duration', '0.5', '--quiet']);
+
+// ---- bad input ---------------------------------------------------------------
+const empty = path.join(work, 'empty');
+fs.mkdirSync(empty);
+bad('missing log', ['view', path.join(work, 'nowhere.flog'), '--out', path.join(empty, 'v.html')], /nowhere\.flog: cannot open log: no such file/, empty);
+bad('folder without run.flog', ['view', empty], /empty: no run\.flog in this folder/, empty);
+const trunc = path.join(work, 'truncated');
+fs.mkdirSync(trunc);
+const logBytes = fs.readFileSync(path.join(kick, 'run.flog'));
+fs.writeFileSync(path.join(trunc, 'run.flog'), logBytes.subarray(0, Math.floor(logBytes.length / 2)));
+bad('truncated log', ['view', trunc], /truncated[\\/]run\.flog: /, trunc);
+const garbage = path.join(work, 'garbage');
+fs.mkdirSync(garbage);
+fs.writeFileSync(path.join(garbage, 'run.flog'), 'this is not a log\n');
+bad('not a log', ['view', garbage], /garbage[\\/]run\.flog: not a Fulcrum log/, garbage);
+const flipped = path.join(work, 'flipped');
+fs.mkdirSync(flipped);
+const f = Buffer.from(logBytes);
+f[f.length - 48 - 1] ^= 0xff;  // the last record's state hash: the whole-run hash no longer matches
+fs.writeFileSync(path.join(flipped, 'run.flog'), f);
+bad('corrupt record', ['view', flipped], /flipped[\\/]run\.flog: /, flipped);
+
+// An unknown signal: nothing written, an existing page left as it was.
+const good = path.join(work, 'good.html');
+mustRun(fulcrum, ['view', kick, '--out', good, '--quiet']);
+const before = fs.readFileSync(good);
+bad('unknown signal', ['view', kick, '--signals', 'com_x,no_such_signal', '--out', good], /signals\.csv: no signal 'no_such_signal'/);
+T.check('unknown signal: the existing page is unchanged', Buffer.compare(before, fs.readFileSync(good)) === 0 && !fs.existsSync(good + '.tmp'));
+bad('unknown log signal (a bare .flog)', ['view', path.join(trunc, '..', 'kick', 'run.flog'), '--signals', 'nope', '--out', path.join(empty, 'x.html')], /signals\.csv: no signal 'nope'/, empty);
+const bare = path.join(work, 'bare');
+fs.mkdirSync(bare);
+fs.copyFileSync(path.join(kick, 'run.flog'), path.join(bare, 'k.flog'));
+bad('unknown signal of a log without signals.csv', ['view', path.join(bare, 'k.flog'), '--signals', 'q.nope'], /k\.flog: no signal 'q\.nope'/, bare);
+bad('missing viewer files', ['view', kick, '--viewer-dir', path.join(work, 'no-viewer'), '--out', path.join(empty, 'y.html')], /no-viewer[\\/]src[\\/]index\.html: missing/, empty);
+const usage = run(fulcrum, ['view', kick, '--fps', '0']);
+T.check('--fps 0: exit 2 (bad command line)', usage.status === 2 && /--fps/.test(usage.stderr), usage.stderr.trim());
+
+// ---- good input ----------------------------------------------------------------
+{
+  const d = pageData(good);
+  T.check('default plots: torque, ZMP, CoG, angular momentum', d.plots.length === 4 && d.plots[0].series.includes('tau_d_y.r_sole') && d.plots[0].series.includes('tau_y.r_sole') && d.plots[3].series.includes('L_y'), d.plots.map((p) => p.title).join(' | '));
+  T.check('summary metrics embedded', d.summary && d.summary.fell === false && typeof d.summary.metrics.torque_rms_error === 'number');
+  const sel = path.join(work, 'sel.html');
+  mustRun(fulcrum, ['view', kick, '--signals', 'com_x, L_y', '--out', sel, '--fps', '30']);
+  const s = pageData(sel);
+  T.check('--signals: one plot of those signals', s.plots.length === 1 && s.plots[0].series.join(',') === 'com_x,L_y');
+  T.check('--fps 30: frames at 30 fps', s.frames === Math.floor((s.t_last - s.t_first) * 30 + 1e-6) + 1 + (Math.abs(s.t_first + Math.floor((s.t_last - s.t_first) * 30 + 1e-6) / 30 - s.t_last) < 1e-9 ? 0 : 1), `${s.frames} frames`);
+  const b = mustRun(fulcrum, ['view', path.join(bare, 'k.flog')]);
+  const bd = pageData(path.join(bare, 'view.html'));
+  T.check('a bare .flog: plots from the log', bd.plots.length >= 2 && bd.plots[0].series[0].startsWith('ft.') && bd.summary === null, b.stdout.trim());
+}
+
+// ---- meshes ---------------------------------------------------------------------
+{
+  // package://testpkg/... against the URDF's folders, a relative OBJ,
+  // package://rospkg/... through ROS_PACKAGE_PATH, and missing / unreadable / DAE files.
+  const pkg = path.join(work, 'meshes', 'testpkg');
+  fs.mkdirSync(path.join(pkg, 'urdf'), { recursive: true });
+  fs.mkdirSync(path.join(pkg, 'meshes'));
+  const ros = path.join(work, 'ros', 'rospkg', 'meshes');
+  fs.mkdirSync(ros, { recursive: true });
+  // A binary STL tetrahedron (4 triangles).
+  const V = [[0, 0, 0], [0.05, 0, 0], [0, 0.05, 0], [0, 0, 0.2]];
+  const tris = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+  const stl = Buffer.alloc(84 + 50 * tris.length);
+  stl.writeUInt32LE(tris.length, 80);
+  tris.forEach((t, i) => t.forEach((v, k) => V[v].forEach((c, j) => stl.writeFloatLE(c, 84 + 50 * i + 12 + 12 * k + 4 * j))));
+  fs.writeFileSync(path.join(pkg, 'meshes', 'upper.stl'), stl);
+  fs.writeFileSync(path.join(ros, 'foot.stl'), stl);
+  fs.writeFileSync(path.join(pkg, 'urdf', 'lower.obj'), 'v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3 4\n');
+  fs.writeFileSync(path.join(pkg, 'meshes', 'broken.stl'), 'solid nothing\nendsolid\n');
+  fs.writeFileSync(path.join(pkg, 'meshes', 'shape.dae'), '<COLLADA/>');
+  let urdf = fs.readFileSync(path.join(repo, 'robots/models/paper_pendulum.urdf'), 'utf8');
+  const mesh = (file, extra = '') => `<geometry><mesh filename="${file}"${extra}/></geometry>`;
+  urdf = urdf.replace('<geometry><box size="0.08 0.08 0.4"/></geometry>', mesh('package://testpkg/meshes/upper.stl'));
+  urdf = urdf.replace('<geometry><box size="0.03 0.03 0.1"/></geometry>', mesh('lower.obj', ' scale="0.5 0.5 1"'));
+  urdf = urdf.replace(/(<link name="foot">[\s\S]*?)<visual>([\s\S]*?)<geometry><box size="0.1 0.05 0.02"\/><\/geometry>([\s\S]*?<\/visual>)/,
+    (m, head, mid, tail) => `${head}<visual>${mid}${mesh('package://nowhere/foot.stl')}${tail}` +
+      `<visual>${mesh('package://rospkg/meshes/foot.stl')}</visual>` +
+      `<visual>${mesh('package://testpkg/meshes/broken.stl')}</visual>` +
+      `<visual>${mesh('package://testpkg/meshes/shape.dae')}</visual>`);
+  const urdfPath = path.join(pkg, 'urdf', 'pendulum_meshes.urdf');
+  fs.writeFileSync(urdfPath, urdf);
+  const yaml = fs.readFileSync(path.join(repo, 'scenarios/pendulum_moving_floor_1dof.yaml'), 'utf8')
+    .replace(/urdf: \S+/, `urdf: ${urdfPath}`).replace(/^name: .*$/m, 'name: pendulum_meshes');
+  const scen = path.join(work, 'pendulum_meshes.yaml');
+  fs.writeFileSync(scen, yaml);
+  const out = path.join(work, 'mesh_run');
+  mustRun(fulcrum, ['run', scen, '--out', out, '--duration', '0.2', '--quiet']);
+  const r = run(fulcrum, ['view', out], { env: { ...process.env, ROS_PACKAGE_PATH: path.join(work, 'ros') } });
+  const warn = r.stderr.split('\n').filter((l) => l.startsWith('fulcrum: warning:'));
+  T.check('meshes: exit 0 and one warning line for the meshes not drawn', r.status === 0 && warn.length === 1 &&
+    /3 mesh visual\(s\) not drawn as meshes/.test(warn[0]) && /mesh 'package:\/\/nowhere\/foot\.stl' not found \(a box from its inertia\)/.test(warn[0]) &&
+    /broken\.stl': no triangles/.test(warn[0]) && /shape\.dae': only STL and OBJ meshes are read/.test(warn[0]), r.stderr.trim());
+  const d = pageData(path.join(out, 'view.html'));
+  const link = (n) => d.links.find((l) => l.name === n);
+  const kinds = (n) => link(n).shapes.map((s) => s.kind + (s.fallback ? '(fallback)' : '')).join(',');
+  T.check('meshes: STL via the package folder, OBJ relative, STL via ROS_PACKAGE_PATH, boxes for the rest',
+    d.meshes.length === 3 && kinds('upper') === 'mesh' && kinds('lower') === 'mesh' &&
+    kinds('foot') === 'box(fallback),mesh,box(fallback),box(fallback)', `upper ${kinds('upper')}; lower ${kinds('lower')}; foot ${kinds('foot')}`);
+  const obj = d.meshes[link('lower').shapes[0].mesh];
+  const bytes = (b64) => { const b = Buffer.from(b64, 'base64'); return b.buffer.slice(b.byteOffset, b.byteOffset + b.length); };
+  const pos = new Float32Array(bytes(obj.positions));
+  const idx = new Uint32Array(bytes(obj.indices));
+  T.check('meshes: the OBJ quad as two triangles, scaled', idx.length === 6 && Math.abs(pos[3] - 0.05) < 1e-7 && Math.abs(pos[7] - 0.05) < 1e-7, `${idx.length} indices, x1 = ${pos[3]}`);
+  T.check('meshes: the page lists every mesh warning', d.warnings.filter((w) => /mesh '/.test(w)).length === 3);
+}
+
+// ---- size: 10 s of the 26-DOF humanoid at 60 fps ---------------------------------
+{
+  const dir = path.join(work, 'kick10');
+  mustRun(fulcrum, ['run', path.join(repo, 'scenarios/humanoid_kick.yaml'), '--out', dir, '--duration', '10', '--quiet', '--view']);
+  const bytes = fs.statSync(path.join(dir, 'view.html')).size;
+  const d = pageData(path.join(dir, 'view.html'));
+  T.check('10 s of the humanoid at 60 fps: at most 5 MB', bytes <= 5e6 && d.frames === 601, `${bytes} bytes, ${d.frames} frames`);
+  console.log(`measured kick10: ${bytes} bytes, ${d.frames} frames`);
+}
+
+// ---- every scenario ----------------------------------------------------------------
+for (const file of fs.readdirSync(path.join(repo, 'scenarios')).filter((x) => x.endsWith('.yaml')).sort()) {
+  const dir = path.join(work, 'scenarios', path.basename(file, '.yaml'));
+  const r = run(fulcrum, ['run', path.join(repo, 'scenarios', file), '--out', dir, '--duration', '0.5', '--quiet', '--view']);
+  const page = path.join(dir, 'view.html');
+  const ok = r.status === 0 && fs.existsSync(page);
+  const d = ok ? pageData(page) : null;
+  T.check(`scenario ${file}: run --view writes a page`, ok && d.frames === 31 && d.links.length > 0 && d.plots.length > 0,
+    ok ? `${fs.statSync(page).size} bytes, ${d.links.length} links, ${d.ground.kind} ground` : r.stderr.trim());
+}
+
+// ---- a short fall of each shared robot ---------------------------------------------
+if (!fs.existsSync(shared)) {
+  T.skip('shared robots', `${shared} is absent`);
+} else {
+  for (const { robot, scenario, why } of sharedRobotScenarios(shared, work)) {
+    if (!scenario) { T.skip(`robot ${robot}`, why); continue; }
+    const dir = path.join(work, 'robots', robot);
+    const r = run(fulcrum, ['run', scenario, '--out', dir, '--quiet', '--view']);
+    const page = path.join(dir, 'view.html');
+    const ok = r.status === 0 && fs.existsSync(page);
+    const d = ok ? pageData(page) : null;
+    const shapes = ok ? d.links.reduce((n, l) => n + l.shapes.length, 0) : 0;
+    T.check(`robot ${robot}: a 0.3 s fall and its page`, ok && d.frames === 19 && shapes > 0,
+      ok ? `${fs.statSync(page).size} bytes, ${d.links.length} links, ${shapes} shapes` : r.stderr.trim().split('\n').slice(-1)[0]);
+  }
+}
+T.finish();
