@@ -138,7 +138,7 @@ if(FULCRUM_NODE)
             --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_cli --repo ${PROJECT_SOURCE_DIR} --shared ${FULCRUM_SHARED_ROBOTS})
   add_test(NAME viewer.browser
     COMMAND ${FULCRUM_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/browser_test.mjs --fulcrum $<TARGET_FILE:fulcrum>
-            --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser --repo ${PROJECT_SOURCE_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser --repo ${PROJECT_SOURCE_DIR} --shared ${FULCRUM_SHARED_ROBOTS}
             --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser_kick.png)
   set_tests_properties(viewer.cli PROPERTIES TIMEOUT 600)
   set_tests_properties(viewer.browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

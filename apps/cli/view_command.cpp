@@ -524,7 +524,7 @@ ViewResult writeView(const ViewOptions& opt) {
   std::vector<std::int32_t> frame_rec;
   std::vector<std::uint8_t> contact, zmp_valid;
   const std::shared_ptr<const sim::Ground> ground = runner->ground();
-  double zmin = 1e300, zmax = -1e300;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);  // link origins over the run
   for (long k = 0; k < frames; ++k) {
     const long i = rec[static_cast<std::size_t>(k)];
     const double t = log.f64(i, f_t);
@@ -536,8 +536,8 @@ ViewResult writeView(const ViewOptions& opt) {
     frame_rec.push_back(static_cast<std::int32_t>(i));
     for (int f : link_frames) {
       pushPose(link_pose, data.oMf[static_cast<std::size_t>(f)]);
-      zmin = std::min(zmin, data.oMf[static_cast<std::size_t>(f)].p.z());
-      zmax = std::max(zmax, data.oMf[static_cast<std::size_t>(f)].p.z());
+      lo = lo.cwiseMin(data.oMf[static_cast<std::size_t>(f)].p);
+      hi = hi.cwiseMax(data.oMf[static_cast<std::size_t>(f)].p);
     }
     Transform X_WG;
     Motion v_WG;
@@ -712,7 +712,7 @@ ViewResult writeView(const ViewOptions& opt) {
       {"completed", log.completed()},
       {"error", log.error()},
       {"mass", model.totalMass()},
-      {"extent", {zmin, zmax}},
+      {"bounds", {lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()}},
       {"floating", runner->spec().floating},
       {"summary", summary},
       {"warnings", page_warnings},

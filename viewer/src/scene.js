@@ -81,13 +81,16 @@ export function createScene(container, data) {
   sun.position.set(2, -3, 5);
   scene.add(sun);
 
-  const height = Math.max(0.3, data.extent[1] - Math.min(0, data.extent[0]));
+  // The robot's size from its link origins over the run (data.bounds).
+  const b = data.bounds;
+  const height = Math.max(0.3, b[5] - Math.min(0, b[2]));
+  const reach = Math.max(height, 1.25 * Math.max(b[3] - b[0], b[4] - b[1]));
   const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 200);
   camera.up.set(0, 0, 1);
 
   // Ground: a plane with a grid in the ground frame (z = 0 of G).
   const ground = new THREE.Group();
-  const size = Math.max(2, 6 * height);
+  const size = Math.max(2, 6 * height, 3 * reach);
   const plane = new THREE.Mesh(new THREE.PlaneGeometry(size, size),
     new THREE.MeshStandardMaterial({ color: 0x4b535e, roughness: 0.95, side: THREE.DoubleSide,
       transparent: true, opacity: 0.92, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
@@ -181,7 +184,8 @@ export function createScene(container, data) {
   controls.enableDamping = false;
   const com0 = new THREE.Vector3(data.com[0], data.com[1], data.com[2]);
   controls.target.copy(com0);
-  camera.position.copy(com0).add(new THREE.Vector3(0.7 * height, -2.1 * height, 0.45 * height));
+  // From the front right, a little above; far enough for the whole motion.
+  camera.position.copy(com0).add(new THREE.Vector3(0.7, -2.1, 0.45).multiplyScalar(Math.min(reach, 4 * height)));
   controls.update();
 
   let follow = false;

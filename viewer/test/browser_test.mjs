@@ -2,13 +2,13 @@
 // run and a pendulum run on the tilting floor. Exit 77 (ctest: skipped) only
 // when chromium cannot start.
 //
-//   node browser_test.mjs --fulcrum BIN --work DIR --repo SRC [--screenshot FILE.png]
+//   node browser_test.mjs --fulcrum BIN --work DIR --repo SRC [--shared ROBOTS] [--screenshot FILE.png]
 import fs from 'node:fs';
 import path from 'node:path';
-import { Tally, args, decodePng, logColumns, mustRun, startBrowser } from './lib.mjs';
+import { Tally, args, decodePng, logColumns, mustRun, sharedRobotScenarios, startBrowser } from './lib.mjs';
 
 const a = args(process.argv);
-const fulcrum = a.fulcrum, work = a.work, repo = a.repo;
+const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
 const BACKGROUND = [0x2a, 0x2f, 0x36];  // scene.background in scene.js
 
 const { browser, why } = await startBrowser();
@@ -227,6 +227,37 @@ try {
   await checkPage('humanoid_kick', kick, { links: ['l_foot', 'torso'], midTime: 1.6, docShot: true });
   const pend = makeRun('pendulum', 'pendulum_moving_floor_1dof.yaml', 2.0);
   await checkPage('pendulum_moving_floor_1dof', pend, { links: ['upper'] });
+  // Every scenario and a fall of each shared robot: the page loads without
+  // errors, draws something and keeps the robot in the frame.
+  const pages = [];
+  for (const file of fs.readdirSync(path.join(repo, 'scenarios')).filter((x) => x.endsWith('.yaml')).sort()) {
+    const dir = path.join(work, 'all', path.basename(file, '.yaml'));
+    mustRun(fulcrum, ['run', path.join(repo, 'scenarios', file), '--out', dir, '--duration', '0.3', '--quiet', '--view']);
+    pages.push({ name: `scenario ${file}`, file: path.join(dir, 'view.html') });
+  }
+  if (shared && fs.existsSync(shared)) {
+    for (const { robot, scenario, why } of sharedRobotScenarios(shared, work)) {
+      if (!scenario) { T.skip(`robot ${robot}`, why); continue; }
+      const dir = path.join(work, 'robots', robot);
+      mustRun(fulcrum, ['run', scenario, '--out', dir, '--quiet', '--view']);
+      pages.push({ name: `robot ${robot}`, file: path.join(dir, 'view.html') });
+    }
+  } else {
+    T.skip('shared robots', `${shared} is absent`);
+  }
+  for (const { name, file } of pages) {
+    const { page, errors, readyAt } = await open(file);
+    const rect = await page.evaluate(() => { const r = document.querySelector('#view3d canvas').getBoundingClientRect(); return { left: r.left, top: r.top, width: r.width, height: r.height }; });
+    await page.evaluate(() => window.fulcrumViewer.seekFrame(window.fulcrumViewer.frameCount - 1));
+    const inFrame = await page.evaluate((r) => {
+      const v = window.fulcrumViewer;
+      return v.linkNames.map((l) => v.project(v.linkPosition(l))).every((p) => p.x > r.left && p.x < r.left + r.width && p.y > r.top && p.y < r.top + r.height);
+    }, rect);
+    const nb = nonBlank(region(await shot(page), rect));
+    T.check(`${name}: loads without errors, draws, the robot in the frame`, errors.length === 0 && nb.colors > 50 && inFrame,
+      `ready ${Math.round(readyAt)} ms, ${nb.colors} colours${errors.length ? ', ' + errors[0] : ''}${inFrame ? '' : ', a link outside the frame'}`);
+    await page.close();
+  }
 } finally {
   await browser.close();
 }
