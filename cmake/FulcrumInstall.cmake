@@ -45,3 +45,15 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/robots/models DESTINATION ${FULCRUM_DATA
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${FULCRUM_DATA_DESTINATION}/scenarios
         FILES_MATCHING PATTERN "*.yaml" PATTERN "README.md" PATTERN "include" EXCLUDE PATTERN "src" EXCLUDE)
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_run.py DESTINATION ${FULCRUM_DATA_DESTINATION}/scripts)
+# fulcrum view's page sources and the library files it inlines (with their
+# licenses), when viewer/node_modules is there (npm ci) at configure time.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/viewer/src DESTINATION ${FULCRUM_DATA_DESTINATION}/viewer)
+set(FULCRUM_VIEWER_LIBS
+  three/build/three.core.js three/build/three.module.js three/examples/jsm/controls/OrbitControls.js three/LICENSE
+  uplot/dist/uPlot.esm.js uplot/dist/uPlot.min.css uplot/LICENSE)
+foreach(f ${FULCRUM_VIEWER_LIBS})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/viewer/node_modules/${f})
+    get_filename_component(d ${f} DIRECTORY)
+    install(FILES ${PROJECT_SOURCE_DIR}/viewer/node_modules/${f} DESTINATION ${FULCRUM_DATA_DESTINATION}/viewer/node_modules/${d})
+  endif()
+endforeach()

@@ -3,7 +3,9 @@
 # their figures (scripts/plot_run.py, matplotlib) and copies them and the
 # metrics table into docs/ (docs/figures/, docs/paper-metrics.md), which
 # docs/paper-reproduction.md shows. Run scripts/demo.sh or scripts/test.sh first
-# to build the tool. Outputs of the runs stay in out/paper/<scenario>/.
+# to build the tool. Outputs of the runs stay in out/paper/<scenario>/, with
+# each run's 3D replay page out/paper/<scenario>/view.html (fulcrum run --view,
+# docs/viewer.md; 2-4 MB each, not committed).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 FULCRUM="${FULCRUM_BUILD_DIR:-$ROOT/build}/apps/fulcrum"
@@ -18,7 +20,7 @@ SCENARIOS=(
 )
 for s in "${SCENARIOS[@]}"; do
   echo "fulcrum run scenarios/$s.yaml"
-  "$FULCRUM" run "$ROOT/scenarios/$s.yaml" --out "$OUT/$s" --quiet --figures
+  "$FULCRUM" run "$ROOT/scenarios/$s.yaml" --out "$OUT/$s" --quiet --figures --view
   case "$s" in
     pendulum_*) keep=(sticks torque foot_angle zmp) ;;
     *) keep=(sticks torque zmp com) ;;
@@ -26,4 +28,4 @@ for s in "${SCENARIOS[@]}"; do
   for f in "${keep[@]}"; do cp "$OUT/$s/$f.png" "$FIGS/${s}_$f.png"; done
 done
 python3 "$ROOT/scripts/paper_table.py" "$OUT" "${SCENARIOS[@]}" > "$ROOT/docs/paper-metrics.md"
-echo "wrote docs/figures/*.png and docs/paper-metrics.md"
+echo "wrote docs/figures/*.png and docs/paper-metrics.md; replay pages: out/paper/*/view.html"

@@ -101,14 +101,14 @@ export const CHROMIUM_FLAGS = [
 ];
 
 export function findChromium() {
-  const candidates = [process.env.CHROMIUM, '/usr/bin/chromium', '/usr/bin/chromium-browser'].filter(Boolean);
-  return candidates.find((c) => fs.existsSync(c)) || null;
+  if (process.env.CHROMIUM) return fs.existsSync(process.env.CHROMIUM) ? process.env.CHROMIUM : null;
+  return ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((c) => fs.existsSync(c)) || null;
 }
 
 // Starts chromium through puppeteer-core; null (with the reason) when it cannot start.
 export async function startBrowser() {
   const exe = findChromium();
-  if (!exe) return { browser: null, why: 'no chromium (looked for $CHROMIUM, /usr/bin/chromium, /usr/bin/chromium-browser; scripts/setup.sh installs Debian\'s chromium)' };
+  if (!exe) return { browser: null, why: 'no chromium (looked for $CHROMIUM, else /usr/bin/chromium and /usr/bin/chromium-browser; scripts/setup.sh installs Debian\'s chromium)' };
   let puppeteer;
   try {
     puppeteer = (await import('puppeteer-core')).default;
