@@ -23,5 +23,7 @@ export LSAN_OPTIONS="report_objects=1"
 export FULCRUM_TEST_TIME_SCALE=5  # the CLI tests' subprocess timeouts (tests/cli_run.h)
 # Also left out: the paper reproductions (scenario.paper.*: full-length runs of
 # the paper's experiments, 4-6 min each under the sanitizers; the same code runs
-# in the shorter scenario, balance and log tests).
-ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" --timeout 1800 -E '^install\.|^scenario\.paper\.'
+# in the shorter scenario, balance and log tests), and the viewer's browser test
+# (the page's JavaScript does not change with the sanitizers; fulcrum view's C++
+# runs under them in viewer.cli).
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" --timeout 1800 -E '^install\.|^scenario\.paper\.|^viewer\.browser$'
