@@ -227,6 +227,7 @@ export function start() {
     get renders() { return view.renders; },
     frameTime(k) { return d.frame_t[k]; },
     frameStep(k) { return d.first_step + d.frame_record[k]; },
+    comAt(k) { return [d.com[3 * k], d.com[3 * k + 1], d.com[3 * k + 2]]; },
     seek(t) { pause(); seek(t); return d.frame_t[frame]; },
     seekFrame(k) { pause(); seekFrame(k); return frame; },
     play, pause,

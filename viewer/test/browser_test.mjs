@@ -5,7 +5,7 @@
 //   node browser_test.mjs --fulcrum BIN --work DIR --repo SRC [--shared ROBOTS] [--screenshot FILE.png]
 import fs from 'node:fs';
 import path from 'node:path';
-import { Tally, args, decodePng, logColumns, mustRun, sharedRobotScenarios, startBrowser } from './lib.mjs';
+import { Tally, args, decodePng, logColumns, mustRun, run, sharedRobotScenarios, startBrowser } from './lib.mjs';
 
 const a = args(process.argv);
 const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
@@ -210,6 +210,17 @@ async function checkPage(name, dir, opts) {
     T.check(`${name}: link '${link}' rendered where the engine puts it`, dist < 3,
       found ? `${dist.toFixed(2)} px (marker at ${found.x.toFixed(1)}, ${found.y.toFixed(1)}; projected ${expect.x.toFixed(1)}, ${expect.y.toFixed(1)}; ${found.n} px)` : 'no marker found');
   }
+  // Follow: the camera keeps its offset to the CoG, so the CoG stays on the same pixel.
+  const kA = Math.floor(V.frames / 4), kB = V.frames - 1;
+  await page.evaluate((kk) => window.fulcrumViewer.seekFrame(kk), kA);
+  await page.click('#follow');
+  const pA = await page.evaluate((kk) => window.fulcrumViewer.project(window.fulcrumViewer.comAt(kk)), kA);
+  await page.evaluate((kk) => window.fulcrumViewer.seekFrame(kk), kB);
+  const pB = await page.evaluate((kk) => window.fulcrumViewer.project(window.fulcrumViewer.comAt(kk)), kB);
+  const moved = await page.evaluate((ka, kb) => { const v = window.fulcrumViewer, a = v.comAt(ka), b = v.comAt(kb); return Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }, kA, kB);
+  await page.click('#follow');
+  T.check(`${name}: follow keeps the CoG on its pixel`, Math.hypot(pA.x - pB.x, pA.y - pB.y) < 0.5,
+    `CoG moved ${(1000 * moved).toFixed(1)} mm, its pixel ${Math.hypot(pA.x - pB.x, pA.y - pB.y).toFixed(2)} px`);
   T.check(`${name}: no console errors`, errors.length === 0, errors.slice(0, 3).join(' | '));
   await page.close();
 
@@ -234,6 +245,11 @@ try {
     const dir = path.join(work, 'all', path.basename(file, '.yaml'));
     mustRun(fulcrum, ['run', path.join(repo, 'scenarios', file), '--out', dir, '--duration', '0.3', '--quiet', '--view']);
     pages.push({ name: `scenario ${file}`, file: path.join(dir, 'view.html') });
+  }
+  {
+    const dir = path.join(work, 'all', 'diverged');
+    run(fulcrum, ['run', path.join(repo, 'tests/data/sim/diverge.yaml'), '--out', dir, '--quiet', '--view']);  // exits 1: it diverges
+    pages.push({ name: 'a run that diverged', file: path.join(dir, 'view.html') });
   }
   if (shared && fs.existsSync(shared)) {
     for (const { robot, scenario, why } of sharedRobotScenarios(shared, work)) {

@@ -91,6 +91,17 @@ T.check('--fps 0: exit 2 (bad command line)', usage.status === 2 && /--fps/.test
   T.check('a bare .flog: plots from the log', bd.plots.length >= 2 && bd.plots[0].series[0].startsWith('ft.') && bd.summary === null, b.stdout.trim());
 }
 
+// ---- a run that diverged ----------------------------------------------------------
+{
+  const dir = path.join(work, 'diverged');
+  const r = run(fulcrum, ['run', path.join(repo, 'tests/data/sim/diverge.yaml'), '--out', dir, '--quiet', '--view']);
+  const page = path.join(dir, 'view.html');
+  const d = fs.existsSync(page) ? pageData(page) : null;
+  T.check('a diverged run: run --view exits 1 with the divergence and still writes the page of the steps before',
+    r.status === 1 && /simulation diverged/.test(r.stderr) && d && d.completed === false && /diverged/.test(d.error) && d.records === 8,
+    d ? `${d.records} records, error: ${d.error}` : r.stderr.trim());
+}
+
 // ---- meshes ---------------------------------------------------------------------
 {
   // package://testpkg/... against the URDF's folders, a relative OBJ,
