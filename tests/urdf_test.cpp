@@ -159,5 +159,54 @@ TEST(Urdf, MasslessMovingLeafLoadsWithAWarning) {
   }
 }
 
+// The visuals fulcrum view draws (robots::loadUrdfVisuals): each geometry kind,
+// origins, inline and named materials, and each link's inertial.
+TEST(Urdf, VisualsAreRead) {
+  const std::string xml = R"(<robot name="v">
+  <material name="red"><color rgba="1 0 0 1"/></material>
+  <link name="base">
+    <inertial><origin xyz="0 0 0.1"/><mass value="2"/><inertia ixx="0.1" iyy="0.2" izz="0.3" ixy="0" ixz="0" iyz="0"/></inertial>
+    <visual><origin xyz="0 0 0.5" rpy="0 0 1.5707963267948966"/><geometry><box size="0.1 0.2 0.3"/></geometry><material name="red"/></visual>
+    <visual><geometry><cylinder radius="0.05" length="0.4"/></geometry><material name="m"><color rgba="0 0.5 1 0.5"/></material></visual>
+  </link>
+  <link name="tip">
+    <visual><geometry><sphere radius="0.02"/></geometry></visual>
+    <visual><geometry><mesh filename="package://p/m.stl" scale="2 2 2"/></geometry></visual>
+  </link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>)";
+  const std::vector<robots::LinkVisuals> v = robots::loadUrdfVisuals(xml, "v.urdf");
+  ASSERT_EQ(v.size(), 2u);
+  ASSERT_EQ(v[0].link, "base");
+  ASSERT_EQ(v[0].shapes.size(), 2u);
+  EXPECT_EQ(v[0].mass, 2.0);
+  EXPECT_EQ(v[0].inertial_frame.p, Vec3(0, 0, 0.1));
+  EXPECT_EQ(v[0].inertia(2, 2), 0.3);
+  const robots::VisualShape& box = v[0].shapes[0];
+  EXPECT_EQ(box.kind, robots::VisualShape::Kind::Box);
+  EXPECT_EQ(box.size, Vec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(box.origin.p, Vec3(0, 0, 0.5));
+  EXPECT_NEAR((box.origin.R * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(box.has_color);
+  EXPECT_EQ(box.rgba[0], 1.0);
+  EXPECT_EQ(box.rgba[1], 0.0);
+  const robots::VisualShape& cyl = v[0].shapes[1];
+  EXPECT_EQ(cyl.kind, robots::VisualShape::Kind::Cylinder);
+  EXPECT_EQ(cyl.size, Vec3(0.05, 0.4, 0.0));
+  EXPECT_TRUE(cyl.has_color);
+  EXPECT_EQ(cyl.rgba[3], 0.5);
+  ASSERT_EQ(v[1].link, "tip");
+  EXPECT_EQ(v[1].mass, 0.0);
+  ASSERT_EQ(v[1].shapes.size(), 2u);
+  EXPECT_EQ(v[1].shapes[0].kind, robots::VisualShape::Kind::Sphere);
+  EXPECT_EQ(v[1].shapes[0].size.x(), 0.02);
+  EXPECT_FALSE(v[1].shapes[0].has_color);
+  EXPECT_EQ(v[1].shapes[1].kind, robots::VisualShape::Kind::Mesh);
+  EXPECT_EQ(v[1].shapes[1].mesh_filename, "package://p/m.stl");
+  EXPECT_EQ(v[1].shapes[1].mesh_scale, Vec3(2, 2, 2));
+  EXPECT_THROW(robots::loadUrdfVisuals("<robot name='x'><link name='a'/><joint name='j' type='fixed'><parent link='a'/><child link='b'/></joint></robot>", "bad.urdf"), ModelError);
+}
+
 }  // namespace
 }  // namespace fulcrum::test

@@ -81,6 +81,8 @@ async function open(file, hash = '') {
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e.message)));
   page.on('requestfailed', (q) => errors.push(`request failed: ${q.url().slice(0, 80)}`));
+  // Self-contained: nothing is fetched but the file itself and its blob: modules.
+  page.on('request', (q) => { if (!/^(file|blob|data):/.test(q.url())) errors.push(`network request: ${q.url().slice(0, 80)}`); });
   const t0 = Date.now();
   await page.goto('file://' + file + hash, { waitUntil: 'load', timeout: 60000 });
   await page.waitForFunction(() => (window.fulcrumViewer && window.fulcrumViewer.ready) || !document.getElementById('error').hidden, { timeout: 60000 });
@@ -221,7 +223,7 @@ async function checkPage(name, dir, opts) {
   await page.click('#follow');
   T.check(`${name}: follow keeps the CoG on its pixel`, Math.hypot(pA.x - pB.x, pA.y - pB.y) < 0.5,
     `CoG moved ${(1000 * moved).toFixed(1)} mm, its pixel ${Math.hypot(pA.x - pB.x, pA.y - pB.y).toFixed(2)} px`);
-  T.check(`${name}: no console errors`, errors.length === 0, errors.slice(0, 3).join(' | '));
+  T.check(`${name}: no console errors, no network requests`, errors.length === 0, errors.slice(0, 3).join(' | '));
   await page.close();
 
   // #t= opens paused at that time.
