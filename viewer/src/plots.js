@@ -11,10 +11,13 @@ export function createPlots(container, plots, onSeek) {
     el.className = 'plot';
     container.appendChild(el);
     const series = [{ label: 't [s]' }];
-    p.series.forEach((name, i) => {
-      // Desired torques dashed, beside their measured ones.
-      const desired = name.startsWith('tau_d_');
-      series.push({ label: name, stroke: COLORS[i % COLORS.length], width: desired ? 1.5 : 1.2, dash: desired ? [6, 4] : undefined, points: { show: false } });
+    // A desired torque (tau_d_*) is dashed, in the colour of its measured one (tau_*).
+    const colorOf = new Map();
+    p.series.forEach((name) => {
+      const key = name.startsWith('tau_d_') ? 'tau_' + name.slice(6) : name;
+      if (!colorOf.has(key)) colorOf.set(key, COLORS[colorOf.size % COLORS.length]);
+      const desired = key !== name;
+      series.push({ label: name, stroke: colorOf.get(key), width: desired ? 1.5 : 1.2, dash: desired ? [6, 4] : undefined, points: { show: false } });
     });
     const width = Math.max(300, container.clientWidth - 16);
     const u = new uPlot({
