@@ -54,6 +54,11 @@ done
 (cd "$WORK" && "$P/bin/fulcrum" run "$P/share/fulcrum/scenarios/pendulum_moving_floor_2dof.yaml" --duration 0.1 \
    --out "$WORK/run" --quiet) || fail "installed scenario did not run from the moved prefix"
 grep -q '"state_hash"' "$WORK/run/summary.json" || fail "no state_hash in summary.json"
+# The replay page, from the installed viewer files (installed when viewer/node_modules was there).
+if [ -e "$P/share/fulcrum/viewer/node_modules/three/build/three.core.js" ]; then
+  "$P/bin/fulcrum" view "$WORK/run" --quiet || fail "fulcrum view failed from the moved prefix"
+  grep -q 'id="fulcrum-data"' "$WORK/run/view.html" || fail "no data in the page fulcrum view wrote from the moved prefix"
+fi
 
 # 4a. C++ consumer with find_package.
 cmake -S "$SRC/tests/install/consumer_cpp" -B "$WORK/consumer_cpp" -DCMAKE_PREFIX_PATH="$P" \
