@@ -310,85 +310,31 @@ std::string viewerFile(const std::string& dir, const std::string& rel) {
   return readFile(p, "viewer file");
 }
 
-}  // namespace
+// The links as the page draws them: per link frame of the model (model
+// order) its shapes from the URDF's visuals, meshes read, and boxes from the
+// inertia where a link has no drawable visual.
+struct Geometry {
+  json links = json::array(), meshes = json::array();
+  std::vector<int> link_frames;            // model frame of each entry of links
+  std::vector<std::string> warnings;       // for stderr (one line per kind of problem)
+  std::vector<std::string> page_warnings;  // each mesh problem, for the page
+};
 
-ViewResult writeView(const ViewOptions& opt) {
-  if (!(opt.fps > 0.0) || opt.fps > 1000.0) throw UsageError("--fps must be in (0, 1000], got " + fmt(opt.fps));
-  ViewResult res;
-  // Where the log is, and what else the run folder has.
+Geometry robotGeometry(const Model& model, const std::string& urdf_bytes, const std::string& model_path) {
   std::error_code ec;
-  fs::path log_path(opt.run), folder;
-  if (fs::is_directory(opt.run, ec)) {
-    folder = opt.run;
-    log_path = folder / "run.flog";
-    if (!fs::exists(log_path, ec))
-      throw InputError(opt.run + ": no run.flog in this folder (give a 'fulcrum run' output folder or a .flog)");
-  } else {
-    if (!fs::exists(opt.run, ec)) throw InputError(opt.run + ": cannot open log: no such file or folder");
-    folder = log_path.parent_path();
-    if (folder.empty()) folder = ".";
-  }
-  const std::string out = opt.out.empty() ? (folder / "view.html").string() : opt.out;
-  // The page's files first: a missing library fails before any work.
-  const std::string vdir = viewerDir(opt);
-  const std::string template_path = (fs::path(vdir) / "src/index.html").string();
-  std::string page = viewerFile(vdir, "src/index.html");
-  const std::vector<std::pair<std::string, std::string>> modules = {
-      {"three/core", "node_modules/three/build/three.core.js"},
-      {"three", "node_modules/three/build/three.module.js"},
-      {"three/addons/controls/OrbitControls.js", "node_modules/three/examples/jsm/controls/OrbitControls.js"},
-      {"uplot", "node_modules/uplot/dist/uPlot.esm.js"},
-      {"@fulcrum/scene.js", "src/scene.js"},
-      {"@fulcrum/plots.js", "src/plots.js"},
-      {"@fulcrum/viewer.js", "src/viewer.js"},
-  };
-  std::string module_text;
-  for (const auto& [name, rel] : modules) {
-    std::string src = viewerFile(vdir, rel);
-    module_text += "<script type=\"text/plain\" data-module=\"" + name + "\">\n" + scriptSafe(std::move(src)) + "\n</script>\n";
-  }
-  const std::string style = viewerFile(vdir, "node_modules/uplot/dist/uPlot.min.css") + "\n" + viewerFile(vdir, "src/viewer.css");
-
-  const std::string log_str = log_path.string();
-  std::unique_ptr<LogReader> log_ptr;
-  try {
-    log_ptr = std::make_unique<LogReader>(log_str);
-  } catch (const sim::LogError& e) {
-    throw InputError(oneLine(e.what()));
-  }
-  const LogReader& log = *log_ptr;
-  if (log.numRecords() < 1) throw InputError(log_str + ": the log has no records");
-  std::unique_ptr<scenario::Runner> runner;
-  try {
-    runner = scenario::makeReplayRunner(log.header(), log_str);
-  } catch (const scenario::ScenarioError& e) {
-    throw InputError(oneLine(e.what()));
-  }
-  for (const std::string& w : runner->modelWarnings()) res.warnings.push_back(w);
-  const sim::World& world = runner->world();
-  const Model& model = world.model();
-  const std::string model_path = runner->spec().model_path;
-  if (runner->modelHash() != log.modelHash())
-    throw InputError(log_str + ": model hash mismatch: the log was recorded with " + sim::hex64(log.modelHash()) + ", " +
-                     model_path + " now gives " + sim::hex64(runner->modelHash()) + " (the poses would not be the run's)");
-  const sim::LogLayout& layout = log.layout();
-  const int f_t = layout.index("t");
-  const int f_q = 2;  // q follows step and t (docs/logs.md)
-  if (f_t != 1 || static_cast<int>(layout.size()) < f_q + model.nq)
-    throw InputError(log_str + ": the record layout does not start with step, t, q");
-
-  // ---- robot geometry ----
   std::vector<robots::LinkVisuals> visuals;
   try {
-    visuals = robots::loadUrdfVisuals(runner->urdfBytes(), model_path);
+    visuals = robots::loadUrdfVisuals(urdf_bytes, model_path);
   } catch (const ModelError& e) {
     throw InputError(oneLine(e.what()));
   }
   std::map<std::string, const robots::LinkVisuals*> by_link;
   for (const auto& lv : visuals) by_link[lv.link] = &lv;
   const fs::path urdf_dir = fs::path(model_path).parent_path();
-  json links = json::array(), meshes = json::array();
-  std::vector<int> link_frames;
+  Geometry out;
+  json& links = out.links;
+  json& meshes = out.meshes;
+  std::vector<int>& link_frames = out.link_frames;
   std::map<std::string, int> mesh_index;  // resolved path -> index in meshes
   std::vector<std::string> no_visual, mesh_problems;
   for (int f = 0; f < static_cast<int>(model.frames.size()); ++f) {
@@ -470,22 +416,200 @@ ViewResult writeView(const ViewOptions& opt) {
     link_frames.push_back(f);
   }
   // On stderr one line for all the meshes that could not be drawn; the page lists each.
-  std::vector<std::string> page_warnings = res.warnings;
-  for (const std::string& m : mesh_problems) page_warnings.push_back(model_path + ": " + m);
+  for (const std::string& m : mesh_problems) out.page_warnings.push_back(model_path + ": " + m);
   if (!mesh_problems.empty()) {
     std::string list;
     for (std::size_t i = 0; i < mesh_problems.size() && i < 3; ++i) list += (i ? "; " : "") + mesh_problems[i];
     if (mesh_problems.size() > 3) list += "; and " + std::to_string(mesh_problems.size() - 3) + " more (listed in the page)";
-    res.warnings.push_back(model_path + ": " + std::to_string(mesh_problems.size()) + " mesh visual(s) not drawn as meshes: " + list);
+    out.warnings.push_back(model_path + ": " + std::to_string(mesh_problems.size()) + " mesh visual(s) not drawn as meshes: " + list);
   }
   if (!no_visual.empty()) {
     std::string list;
     for (std::size_t i = 0; i < no_visual.size() && i < 6; ++i) list += (i ? ", '" : "'") + no_visual[i] + "'";
     if (no_visual.size() > 6) list += ", ...";
-    res.warnings.push_back(model_path + ": " + std::to_string(no_visual.size()) + " link(s) without <visual> (" + list +
+    out.warnings.push_back(model_path + ": " + std::to_string(no_visual.size()) + " link(s) without <visual> (" + list +
                            ") drawn as boxes from their inertia");
-    page_warnings.push_back(res.warnings.back());
+    out.page_warnings.push_back(out.warnings.back());
   }
+
+  return out;
+}
+
+// The plots: --signals (one plot), else torque, ZMP, CoG and angular momentum
+// from signals.csv, else (a bare .flog) F/T torques, ZMPs and the base from the log.
+std::vector<PlotSpec> choosePlots(const std::string& signals, const Table* csv, const LogReader& log,
+                                  const std::vector<sim::Sole>& soles) {
+  const sim::LogLayout& layout = log.layout();
+  std::vector<PlotSpec> plots;
+  if (!signals.empty()) {
+    PlotSpec p{"Signals", {}};
+    std::stringstream ss(signals);
+    for (std::string item; std::getline(ss, item, ',');) {
+      item.erase(0, item.find_first_not_of(' '));
+      item.erase(item.find_last_not_of(' ') + 1);
+      if (item.empty()) throw UsageError("--signals: empty signal name in '" + signals + "'");
+      if (csv && csv->index(item) < 0) {
+        std::string columns;
+        for (std::size_t c = 1; c < csv->names.size() && c < 40; ++c) columns += (c > 1 ? ", " : "") + csv->names[c];
+        if (csv->names.size() > 40) columns += ", ...";
+        throw InputError(csv->source + ": no signal '" + item + "' (the columns of signals.csv: " + columns + ")");
+      }
+      if (!csv && layout.index(item) < 0)
+        throw InputError(log.path() + ": no signal '" + item + "' (list the log's with 'fulcrum log-csv " + log.path() +
+                         " --list')");
+      p.series.push_back(item);
+    }
+    plots.push_back(p);
+  } else if (csv) {
+    auto prefixed = [&](const std::vector<std::string>& prefixes) {
+      std::vector<std::string> out;
+      for (const std::string& nm : csv->names)
+        for (const std::string& pre : prefixes)
+          if (nm.rfind(pre, 0) == 0) out.push_back(nm);
+      return out;
+    };
+    PlotSpec torque{"Contact torque, desired vs measured [N m]", {}};
+    for (const std::string& nm : csv->names)
+      if (nm.rfind("tau_d_", 0) == 0) {
+        torque.series.push_back(nm);
+        const std::string meas = "tau_" + nm.substr(6);
+        if (csv->index(meas) >= 0) torque.series.push_back(meas);
+      }
+    if (!torque.series.empty()) plots.push_back(torque);
+    PlotSpec zp{"ZMP, sole frame [m]", prefixed({"zmp_x.", "zmp_y."})};
+    if (!zp.series.empty()) plots.push_back(zp);
+    PlotSpec cg{"CoG [m]", prefixed({"com_x", "com_y", "com_z"})};
+    if (!cg.series.empty()) plots.push_back(cg);
+    PlotSpec am{"Angular momentum about the support point [kg m²/s]", prefixed({"L_x", "L_y", "L_z"})};
+    if (!am.series.empty()) plots.push_back(am);
+  } else {
+    PlotSpec torque{"F/T torque (log) [N m]", {}}, zp{"ZMP, world (log) [m]", {}};
+    for (const auto& s : soles) {
+      torque.series.push_back("ft." + s.spec.name + ".tx");
+      torque.series.push_back("ft." + s.spec.name + ".ty");
+      zp.series.push_back("zmp." + s.spec.name + ".wx");
+      zp.series.push_back("zmp." + s.spec.name + ".wy");
+    }
+    if (!torque.series.empty()) plots.push_back(torque);
+    if (!zp.series.empty()) plots.push_back(zp);
+    if (layout.index("q.base.x") >= 0) plots.push_back({"Base position (log) [m]", {"q.base.x", "q.base.y", "q.base.z"}});
+  }
+  return plots;
+}
+
+// Each plot's samples (Float32, at most kMaxPlotRate per second).
+json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const LogReader& log) {
+  const sim::LogLayout& layout = log.layout();
+  const int f_t = layout.index("t");
+  const long n = log.numRecords();
+  const double t_first = log.f64(0, f_t), t_last = log.f64(n - 1, f_t);
+  json out = json::array();
+  for (const PlotSpec& p : plots) {
+    std::vector<float> t;
+    std::vector<std::vector<float>> ys(p.series.size());
+    if (csv) {
+      const auto& tc = csv->cols[0];
+      const double span = tc.size() > 1 ? tc.back() - tc.front() : 0.0;
+      const std::size_t every = span > 0 ? std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(static_cast<double>(tc.size()) / (span * kMaxPlotRate)))) : 1;
+      for (std::size_t r = 0; r < tc.size(); r += every) {
+        t.push_back(static_cast<float>(tc[r]));
+        for (std::size_t k = 0; k < p.series.size(); ++k) ys[k].push_back(static_cast<float>(csv->cols[static_cast<std::size_t>(csv->index(p.series[k]))][r]));
+      }
+    } else {
+      const double span = t_last - t_first;
+      const long every = span > 0 ? std::max<long>(1, static_cast<long>(std::ceil(static_cast<double>(n) / (span * kMaxPlotRate)))) : 1;
+      std::vector<int> idx;
+      for (const std::string& s : p.series) idx.push_back(layout.index(s));
+      for (long r = 0; r < n; r += every) {
+        t.push_back(static_cast<float>(log.f64(r, f_t)));
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+          const sim::LogField& fd = layout.fields()[static_cast<std::size_t>(idx[k])];
+          const double x = fd.type == sim::FieldType::F64 ? log.f64(r, idx[k]) : static_cast<double>(log.bits(r, idx[k]));
+          ys[k].push_back(static_cast<float>(x));
+        }
+      }
+    }
+    json y = json::array();
+    for (const auto& col : ys) y.push_back(b64(col));
+    out.push_back({{"title", p.title}, {"series", p.series}, {"t", b64(t)}, {"y", y}});
+  }
+
+  return out;
+}
+
+}  // namespace
+
+ViewResult writeView(const ViewOptions& opt) {
+  if (!(opt.fps > 0.0) || opt.fps > 1000.0) throw UsageError("--fps must be in (0, 1000], got " + fmt(opt.fps));
+  ViewResult res;
+  // Where the log is, and what else the run folder has.
+  std::error_code ec;
+  fs::path log_path(opt.run), folder;
+  if (fs::is_directory(opt.run, ec)) {
+    folder = opt.run;
+    log_path = folder / "run.flog";
+    if (!fs::exists(log_path, ec))
+      throw InputError(opt.run + ": no run.flog in this folder (give a 'fulcrum run' output folder or a .flog)");
+  } else {
+    if (!fs::exists(opt.run, ec)) throw InputError(opt.run + ": cannot open log: no such file or folder");
+    folder = log_path.parent_path();
+    if (folder.empty()) folder = ".";
+  }
+  const std::string out = opt.out.empty() ? (folder / "view.html").string() : opt.out;
+  // The page's files first: a missing library fails before any work.
+  const std::string vdir = viewerDir(opt);
+  const std::string template_path = (fs::path(vdir) / "src/index.html").string();
+  std::string page = viewerFile(vdir, "src/index.html");
+  const std::vector<std::pair<std::string, std::string>> modules = {
+      {"three/core", "node_modules/three/build/three.core.js"},
+      {"three", "node_modules/three/build/three.module.js"},
+      {"three/addons/controls/OrbitControls.js", "node_modules/three/examples/jsm/controls/OrbitControls.js"},
+      {"uplot", "node_modules/uplot/dist/uPlot.esm.js"},
+      {"@fulcrum/scene.js", "src/scene.js"},
+      {"@fulcrum/plots.js", "src/plots.js"},
+      {"@fulcrum/viewer.js", "src/viewer.js"},
+  };
+  std::string module_text;
+  for (const auto& [name, rel] : modules) {
+    std::string src = viewerFile(vdir, rel);
+    module_text += "<script type=\"text/plain\" data-module=\"" + name + "\">\n" + scriptSafe(std::move(src)) + "\n</script>\n";
+  }
+  const std::string style = viewerFile(vdir, "node_modules/uplot/dist/uPlot.min.css") + "\n" + viewerFile(vdir, "src/viewer.css");
+
+  const std::string log_str = log_path.string();
+  std::unique_ptr<LogReader> log_ptr;
+  try {
+    log_ptr = std::make_unique<LogReader>(log_str);
+  } catch (const sim::LogError& e) {
+    throw InputError(oneLine(e.what()));
+  }
+  const LogReader& log = *log_ptr;
+  if (log.numRecords() < 1) throw InputError(log_str + ": the log has no records");
+  std::unique_ptr<scenario::Runner> runner;
+  try {
+    runner = scenario::makeReplayRunner(log.header(), log_str);
+  } catch (const scenario::ScenarioError& e) {
+    throw InputError(oneLine(e.what()));
+  }
+  for (const std::string& w : runner->modelWarnings()) res.warnings.push_back(w);
+  const sim::World& world = runner->world();
+  const Model& model = world.model();
+  const std::string model_path = runner->spec().model_path;
+  if (runner->modelHash() != log.modelHash())
+    throw InputError(log_str + ": model hash mismatch: the log was recorded with " + sim::hex64(log.modelHash()) + ", " +
+                     model_path + " now gives " + sim::hex64(runner->modelHash()) + " (the poses would not be the run's)");
+  const sim::LogLayout& layout = log.layout();
+  const int f_t = layout.index("t");
+  const int f_q = 2;  // q follows step and t (docs/logs.md)
+  if (f_t != 1 || static_cast<int>(layout.size()) < f_q + model.nq)
+    throw InputError(log_str + ": the record layout does not start with step, t, q");
+
+  // ---- robot geometry ----
+  Geometry geo = robotGeometry(model, runner->urdfBytes(), model_path);
+  std::vector<std::string> page_warnings = res.warnings;  // the loader's, then each mesh problem
+  page_warnings.insert(page_warnings.end(), geo.page_warnings.begin(), geo.page_warnings.end());
+  res.warnings.insert(res.warnings.end(), geo.warnings.begin(), geo.warnings.end());
+  const std::vector<int>& link_frames = geo.link_frames;
 
   // ---- frames ----
   const long n = log.numRecords();
@@ -514,8 +638,6 @@ ViewResult writeView(const ViewOptions& opt) {
     if (f_ft[s] < 0 || f_zmp[s] < 0 || f_pts[s] < 0 || f_sld[s] < 0)
       throw InputError(log_str + ": no ft/zmp/contact fields for sole '" + nm + "'");
   }
-  const int f_zvalid0 = ns ? layout.index("zmp." + soles[0].spec.name + ".valid") : -1;
-  (void)f_zvalid0;
 
   Data data(model);
   VecX q(model.nq);
@@ -586,95 +708,7 @@ ViewResult writeView(const ViewOptions& opt) {
   std::unique_ptr<Table> csv;
   const fs::path csv_path = folder / "signals.csv";
   if (fs::is_regular_file(csv_path, ec)) csv = std::make_unique<Table>(readCsv(csv_path.string()));
-  std::vector<PlotSpec> plots;
-  if (!opt.signals.empty()) {
-    PlotSpec p{"Signals", {}};
-    std::stringstream ss(opt.signals);
-    for (std::string item; std::getline(ss, item, ',');) {
-      item.erase(0, item.find_first_not_of(' '));
-      item.erase(item.find_last_not_of(' ') + 1);
-      if (item.empty()) throw UsageError("--signals: empty signal name in '" + opt.signals + "'");
-      const bool known = csv ? csv->index(item) >= 0 : layout.index(item) >= 0;
-      if (!known)
-        throw InputError((csv ? csv->source : log_str) + ": no signal '" + item + "' (" +
-                         (csv ? "the columns of signals.csv" : "list the log's with 'fulcrum log-csv " + log_str + " --list'") +
-                         (csv ? std::string(": ") + [&] {
-                           std::string l;
-                           for (std::size_t c = 1; c < csv->names.size() && c < 40; ++c) l += (c > 1 ? ", " : "") + csv->names[c];
-                           return l + (csv->names.size() > 40 ? ", ..." : "");
-                         }()
-                              : std::string()) +
-                         ")");
-      p.series.push_back(item);
-    }
-    plots.push_back(p);
-  } else if (csv) {
-    auto prefixed = [&](const std::vector<std::string>& prefixes) {
-      std::vector<std::string> out;
-      for (const std::string& nm : csv->names)
-        for (const std::string& pre : prefixes)
-          if (nm.rfind(pre, 0) == 0) out.push_back(nm);
-      return out;
-    };
-    PlotSpec torque{"Contact torque, desired vs measured [N m]", {}};
-    for (const std::string& nm : csv->names)
-      if (nm.rfind("tau_d_", 0) == 0) {
-        torque.series.push_back(nm);
-        const std::string meas = "tau_" + nm.substr(6);
-        if (csv->index(meas) >= 0) torque.series.push_back(meas);
-      }
-    if (!torque.series.empty()) plots.push_back(torque);
-    PlotSpec zp{"ZMP, sole frame [m]", prefixed({"zmp_x.", "zmp_y."})};
-    if (!zp.series.empty()) plots.push_back(zp);
-    PlotSpec cg{"CoG [m]", prefixed({"com_x", "com_y", "com_z"})};
-    if (!cg.series.empty()) plots.push_back(cg);
-    PlotSpec am{"Angular momentum about the support point [kg m²/s]", prefixed({"L_x", "L_y", "L_z"})};
-    if (!am.series.empty()) plots.push_back(am);
-  } else {
-    PlotSpec torque{"F/T torque (log) [N m]", {}}, zp{"ZMP, world (log) [m]", {}};
-    for (const auto& s : soles) {
-      torque.series.push_back("ft." + s.spec.name + ".tx");
-      torque.series.push_back("ft." + s.spec.name + ".ty");
-      zp.series.push_back("zmp." + s.spec.name + ".wx");
-      zp.series.push_back("zmp." + s.spec.name + ".wy");
-    }
-    if (!torque.series.empty()) plots.push_back(torque);
-    if (!zp.series.empty()) plots.push_back(zp);
-    if (model.nq > 0) plots.push_back({"Base position (log) [m]", {}});
-    const std::string b = layout.index("q.base.x") >= 0 ? "q.base." : "";
-    if (!b.empty()) plots.back().series = {"q.base.x", "q.base.y", "q.base.z"};
-    else plots.pop_back();
-  }
-  json plots_json = json::array();
-  for (const PlotSpec& p : plots) {
-    std::vector<float> t;
-    std::vector<std::vector<float>> ys(p.series.size());
-    if (csv) {
-      const auto& tc = csv->cols[0];
-      const double span = tc.size() > 1 ? tc.back() - tc.front() : 0.0;
-      const std::size_t every = span > 0 ? std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(static_cast<double>(tc.size()) / (span * kMaxPlotRate)))) : 1;
-      for (std::size_t r = 0; r < tc.size(); r += every) {
-        t.push_back(static_cast<float>(tc[r]));
-        for (std::size_t k = 0; k < p.series.size(); ++k) ys[k].push_back(static_cast<float>(csv->cols[static_cast<std::size_t>(csv->index(p.series[k]))][r]));
-      }
-    } else {
-      const double span = t_last - t_first;
-      const long every = span > 0 ? std::max<long>(1, static_cast<long>(std::ceil(static_cast<double>(n) / (span * kMaxPlotRate)))) : 1;
-      std::vector<int> idx;
-      for (const std::string& s : p.series) idx.push_back(layout.index(s));
-      for (long r = 0; r < n; r += every) {
-        t.push_back(static_cast<float>(log.f64(r, f_t)));
-        for (std::size_t k = 0; k < idx.size(); ++k) {
-          const sim::LogField& fd = layout.fields()[static_cast<std::size_t>(idx[k])];
-          const double x = fd.type == sim::FieldType::F64 ? log.f64(r, idx[k]) : static_cast<double>(log.bits(r, idx[k]));
-          ys[k].push_back(static_cast<float>(x));
-        }
-      }
-    }
-    json y = json::array();
-    for (const auto& col : ys) y.push_back(b64(col));
-    plots_json.push_back({{"title", p.title}, {"series", p.series}, {"t", b64(t)}, {"y", y}});
-  }
+  const json plots_json = plotData(choosePlots(opt.signals, csv.get(), log, soles), csv.get(), log);
 
   // ---- summary ----
   json summary = nullptr;
@@ -716,8 +750,8 @@ ViewResult writeView(const ViewOptions& opt) {
       {"floating", runner->spec().floating},
       {"summary", summary},
       {"warnings", page_warnings},
-      {"links", links},
-      {"meshes", meshes},
+      {"links", geo.links},
+      {"meshes", geo.meshes},
       {"frame_t", b64(frame_t)},
       {"frame_record", b64(frame_rec)},
       {"link_pose", b64(link_pose)},
