@@ -158,6 +158,34 @@ T.check('--fps 0: exit 2 (bad command line)', usage.status === 2 && /--fps/.test
   T.check('meshes: the page lists every mesh warning', d.warnings.filter((w) => /mesh '/.test(w)).length === 3);
 }
 
+// ---- a scripted ground, and a URDF changed after the run ---------------------------
+{
+  const yaml = fs.readFileSync(path.join(repo, 'scenarios/pendulum_moving_floor_1dof.yaml'), 'utf8')
+    .replace(/^ground:[\s\S]*?\n\n/m, 'ground:\n  kind: scripted\n  keys:\n    - {t: 0, position: [0, 0, 0], rpy_deg: [0, 0, 0]}\n    - {t: 1, position: [0.05, 0, 0.02], rpy_deg: [0, 5, 0]}\n\n')
+    .replace(/^name: .*$/m, 'name: pendulum_scripted_ground')
+    .replace(/urdf: \.\.\//, `urdf: ${repo}/`);
+  const scen = path.join(work, 'scripted.yaml');
+  fs.writeFileSync(scen, yaml);
+  const dir = path.join(work, 'scripted');
+  mustRun(fulcrum, ['run', scen, '--out', dir, '--duration', '1', '--quiet', '--view']);
+  const d = pageData(path.join(dir, 'view.html'));
+  const b = Buffer.from(d.ground.pose, 'base64');
+  const pose = new Float32Array(b.buffer.slice(b.byteOffset, b.byteOffset + b.length));
+  const last = (d.frames - 1) * 7;
+  T.check('a scripted ground: the page has its pose per frame, moving as scripted',
+    d.ground.kind === 'scripted' && pose.length === 7 * d.frames && Math.abs(pose[0]) < 1e-6 && Math.abs(pose[last] - 0.05) < 1e-6 && Math.abs(pose[last + 2] - 0.02) < 1e-6,
+    `x ${pose[0]} -> ${pose[last]}, z ${pose[2]} -> ${pose[last + 2]}`);
+}
+{
+  // The mesh run's URDF edited after the run: its poses would not be the run's.
+  const dir = path.join(work, 'mesh_run');
+  const urdfPath = path.join(work, 'meshes', 'testpkg', 'urdf', 'pendulum_meshes.urdf');
+  fs.appendFileSync(urdfPath, '<!-- edited -->\n');
+  const again = path.join(dir, 'again.html');
+  bad('a URDF changed since the run', ['view', dir, '--out', again], /run\.flog: model hash mismatch: the log was recorded with 0x[0-9a-f]{16}, .*pendulum_meshes\.urdf now gives 0x[0-9a-f]{16}/);
+  T.check('a URDF changed since the run: no page written', !fs.existsSync(again) && !fs.existsSync(again + '.tmp'));
+}
+
 // ---- size: 10 s of the 26-DOF humanoid at 60 fps ---------------------------------
 {
   const dir = path.join(work, 'kick10');
