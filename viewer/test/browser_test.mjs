@@ -11,7 +11,7 @@ const a = args(process.argv);
 const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
 const BACKGROUND = [0x2a, 0x2f, 0x36];  // scene.background in scene.js
 
-const { browser, why } = await startBrowser();
+const { browser, why, profile } = await startBrowser();
 if (!browser) {
   console.log(`SKIP: ${why}`);
   process.exit(77);
@@ -278,6 +278,7 @@ try {
   }
 } finally {
   await browser.close();
+  fs.rmSync(profile, { recursive: true, force: true });
 }
 for (const m of measured)
   console.log(`measured ${m.name}: ${m.bytes} bytes, ${m.frames} frames, ready ${m.ready_ms} ms after navigation (${m.wall_ms} ms wall from goto)`);

@@ -123,6 +123,7 @@ export async function startBrowser() {
     });
     return { browser, profile };
   } catch (e) {
+    fs.rmSync(profile, { recursive: true, force: true });
     return { browser: null, why: `${exe} did not start: ${String(e.message).split('\n')[0]}` };
   }
 }

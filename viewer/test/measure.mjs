@@ -8,7 +8,7 @@ import { args, mustRun, startBrowser } from './lib.mjs';
 
 const a = args(process.argv);
 const loads = Number(a.loads || 3);
-const { browser, why } = await startBrowser();
+const { browser, why, profile } = await startBrowser();
 if (!browser) { console.log(`SKIP: ${why}`); process.exit(77); }
 fs.mkdirSync(a.work, { recursive: true });
 const runs = fs.readdirSync(path.join(a.repo, 'scenarios')).filter((x) => x.endsWith('.yaml')).sort()
@@ -39,4 +39,5 @@ try {
   }
 } finally {
   await browser.close();
+  fs.rmSync(profile, { recursive: true, force: true });
 }
