@@ -537,6 +537,63 @@ json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const LogRea
   return out;
 }
 
+// Each contact point's status at the frames' records, by re-simulating the run
+// as `fulcrum replay` does (the recorded external wrenches fed back, every
+// step's q compared bit for bit with the log's; a resumed run from its start
+// checkpoint). Empty, with the reason in `why`, when the run cannot be
+// replayed here (this build's steps differ from the log's, say).
+std::vector<std::uint8_t> replayContactStatus(scenario::Runner& run, const LogReader& log, const std::vector<long>& rec,
+                                              std::string& why) {
+  sim::World& world = run.world();
+  const Model& model = world.model();
+  const sim::LogLayout& layout = log.layout();
+  const std::string start_hex = log.headerString("start_checkpoint");
+  if (!start_hex.empty()) {  // a resumed run starts from its checkpoint
+    const std::string src = log.path() + " (start checkpoint)";
+    try {
+      run.restore(sim::decodeCheckpoint(sim::fromHex(start_hex), src), src);
+    } catch (const std::exception& e) {
+      why = "its start checkpoint cannot be restored: " + oneLine(e.what());
+      return {};
+    }
+  }
+  if (world.state().step != log.firstStep() - 1) {
+    why = "the log does not start at the scenario's first step";
+    return {};
+  }
+  std::vector<int> ext_field;
+  for (const std::string& name : run.externalNames()) {
+    ext_field.push_back(layout.index("ext." + name + ".tx"));
+    if (ext_field.back() < 0) {
+      why = "the log has no ext." + name + " fields";
+      return {};
+    }
+  }
+  std::vector<Force> ext(ext_field.size(), Force::Zero());
+  const std::size_t np = static_cast<std::size_t>(world.contact().numPoints());
+  std::vector<std::uint8_t> out;
+  out.reserve(rec.size() * np);
+  std::size_t next = 0;  // the next frame to fill
+  for (long i = 0; i <= rec.back(); ++i) {
+    for (std::size_t e = 0; e < ext_field.size(); ++e)
+      for (int c = 0; c < 6; ++c) ext[e].m[c] = log.f64(i, ext_field[e] + c);
+    if (run.step(ext) != sim::StepStatus::Ok) {
+      why = "the replay diverged at step " + std::to_string(log.firstStep() + i) + ", the log did not";
+      return {};
+    }
+    const VecX& q = world.state().q;
+    for (int j = 0; j < model.nq; ++j) {
+      if (std::memcmp(&q[j], log.record(i) + 8 * (2 + j), 8) != 0) {
+        why = "this build's replay differs from the log at step " + std::to_string(log.firstStep() + i);
+        return {};
+      }
+    }
+    for (; next < rec.size() && rec[next] == i; ++next)
+      for (const sim::ContactPointState& p : world.state().contact) out.push_back(static_cast<std::uint8_t>(p.status));
+  }
+  return out;
+}
+
 }  // namespace
 
 ViewResult writeView(const ViewOptions& opt) {
@@ -625,6 +682,14 @@ ViewResult writeView(const ViewOptions& opt) {
   if (rec.back() != n - 1) rec.push_back(n - 1);  // the last state is always shown
   frames = static_cast<long>(rec.size());
   res.frames = frames;
+  // The points' statuses: from a replay of the run when it replays here bit for
+  // bit; else estimated from the logged counts (below), with a warning.
+  std::string no_replay;
+  const std::vector<std::uint8_t> replayed = replayContactStatus(*runner, log, rec, no_replay);
+  const bool exact_status = no_replay.empty();
+  const std::size_t npoints = static_cast<std::size_t>(world.contact().numPoints());
+  if (!exact_status && world.contact().numPoints() > 0)
+    res.warnings.push_back(log_str + ": contact point statuses estimated from the logged counts (" + no_replay + ")");
 
   const auto& soles = world.contact().soles();
   const std::size_t ns = soles.size();
@@ -672,18 +737,23 @@ ViewResult writeView(const ViewOptions& opt) {
       const sim::Sole& sole = soles[s];
       const Transform X_WS = data.oMi[static_cast<std::size_t>(sole.body)] * sole.sole_in_body;
       pushPose(sole_pose, X_WS);
-      // Which points touch: the log counts them per sole (touching incl.
-      // sliding, and sliding); the deepest ones are taken as touching and the
-      // shallowest of those as sliding.
       const std::size_t np = sole.points.size();
-      std::vector<std::pair<double, std::size_t>> depth;
-      for (std::size_t p = 0; p < np; ++p) depth.emplace_back(-X_WG.actInvPoint(X_WS.actPoint(sole.points[p])).z(), p);
-      std::stable_sort(depth.begin(), depth.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      const std::size_t touching = std::min<std::size_t>(np, static_cast<std::size_t>(log.bits(i, f_pts[s])));
-      const std::size_t sliding = std::min<std::size_t>(touching, static_cast<std::size_t>(log.bits(i, f_sld[s])));
-      std::vector<std::uint8_t> st(np, 0);
-      for (std::size_t r = 0; r < touching; ++r) st[depth[r].second] = r >= touching - sliding ? 2 : 1;
-      contact.insert(contact.end(), st.begin(), st.end());
+      if (exact_status) {
+        const std::size_t first = static_cast<std::size_t>(k) * npoints + static_cast<std::size_t>(sole.first_point);
+        contact.insert(contact.end(), replayed.begin() + static_cast<long>(first), replayed.begin() + static_cast<long>(first + np));
+      } else {
+        // The log counts the touching points per sole (sliding ones
+        // included) and the sliding ones: the deepest are taken as touching,
+        // the shallowest of those as sliding.
+        std::vector<std::pair<double, std::size_t>> depth;
+        for (std::size_t p = 0; p < np; ++p) depth.emplace_back(-X_WG.actInvPoint(X_WS.actPoint(sole.points[p])).z(), p);
+        std::stable_sort(depth.begin(), depth.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+        const std::size_t touching = std::min<std::size_t>(np, static_cast<std::size_t>(log.bits(i, f_pts[s])));
+        const std::size_t sliding = std::min<std::size_t>(touching, static_cast<std::size_t>(log.bits(i, f_sld[s])));
+        std::vector<std::uint8_t> st(np, 0);
+        for (std::size_t r = 0; r < touching; ++r) st[depth[r].second] = r >= touching - sliding ? 2 : 1;
+        contact.insert(contact.end(), st.begin(), st.end());
+      }
       // The ground's force on the foot (the sensor reads the foot's on the ground).
       const Transform& X_WF = data.oMf[static_cast<std::size_t>(world.sensorFrame(static_cast<int>(s)))];
       const Vec3 f_sensor(log.f64(i, f_ft[s] + 3), log.f64(i, f_ft[s] + 4), log.f64(i, f_ft[s] + 5));

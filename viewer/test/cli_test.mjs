@@ -6,7 +6,7 @@
 //   node cli_test.mjs --fulcrum BIN --work DIR --repo SRC --shared ROBOTS
 import fs from 'node:fs';
 import path from 'node:path';
-import { Tally, args, mustRun, run, sharedRobotScenarios } from './lib.mjs';
+import { Tally, args, logColumns, mustRun, run, sharedRobotScenarios } from './lib.mjs';
 
 const a = args(process.argv);
 const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
@@ -89,6 +89,60 @@ T.check('--fps 0: exit 2 (bad command line)', usage.status === 2 && /--fps/.test
   const b = mustRun(fulcrum, ['view', path.join(bare, 'k.flog')]);
   const bd = pageData(path.join(bare, 'view.html'));
   T.check('a bare .flog: plots from the log', bd.plots.length >= 2 && bd.plots[0].series[0].startsWith('ft.') && bd.summary === null, b.stdout.trim());
+}
+
+// ---- contact point statuses ---------------------------------------------------------
+// From a replay of the run: at every frame, per sole, the touching and the
+// sliding points agree with the log's counts. A resumed run is not replayed:
+// the statuses are estimated from the counts, with a warning.
+function statusesAgree(dir, page) {
+  const d = pageData(page);
+  const dec = (b64, T) => { const b = Buffer.from(b64, 'base64'); return new T(b.buffer.slice(b.byteOffset, b.byteOffset + b.length)); };
+  const st = dec(d.contact, Uint8Array), recs = dec(d.frame_record, Int32Array);
+  const names = d.soles.flatMap((so) => [`contact.${so.name}.points`, `contact.${so.name}.sliding`]);
+  const cols = logColumns(fulcrum, path.join(dir, 'run.flog'), names);
+  const P = d.soles.reduce((n, so) => n + so.points.length, 0);
+  let bad = 0, touching = 0;
+  for (let k = 0; k < d.frames; ++k) {
+    let first = 0;
+    for (const so of d.soles) {
+      const pts = Array.from(st.subarray(k * P + first, k * P + first + so.points.length));
+      first += so.points.length;
+      const t = pts.filter((x) => x > 0).length, sl = pts.filter((x) => x === 2).length;
+      touching += t;
+      if (t !== cols[`contact.${so.name}.points`][recs[k]] || sl !== cols[`contact.${so.name}.sliding`][recs[k]]) bad += 1;
+    }
+  }
+  return { bad, touching, frames: d.frames };
+}
+{
+  const r = run(fulcrum, ['view', kick, '--out', path.join(work, 'status.html')]);
+  const a1 = statusesAgree(kick, path.join(work, 'status.html'));
+  T.check('contact statuses from the replay agree with the logged counts at every frame', r.status === 0 && !/estimated/.test(r.stderr) && a1.bad === 0 && a1.touching > 0,
+    `${a1.frames} frames, ${a1.touching} touching points in all, ${a1.bad} disagreeing`);
+  const ck = path.join(work, 'kick.ck');
+  mustRun(fulcrum, ['run', path.join(repo, 'scenarios/humanoid_kick.yaml'), '--out', path.join(work, 'kick_ck'), '--duration', '0.5', '--quiet', '--checkpoint-at', '800', '--checkpoint', ck]);
+  const resumed = path.join(work, 'resumed');
+  mustRun(fulcrum, ['run', path.join(repo, 'scenarios/humanoid_kick.yaml'), '--out', resumed, '--duration', '0.5', '--quiet', '--resume', ck]);
+  const r2 = run(fulcrum, ['view', resumed]);
+  const a2 = statusesAgree(resumed, path.join(resumed, 'view.html'));
+  T.check('a resumed run: replayed from its start checkpoint', r2.status === 0 && !/estimated/.test(r2.stderr) && a2.bad === 0,
+    `${a2.frames} frames, ${a2.touching} touching points, ${a2.bad} disagreeing`);
+  // A log whose recorded push no longer gives its steps (an external wrench
+  // edited in record 0: the reader's checks do not cover input fields): the
+  // statuses are estimated from the counts, with a warning naming the step.
+  const push = path.join(work, 'push_edited');
+  mustRun(fulcrum, ['run', path.join(repo, 'scenarios/humanoid_push_one_leg.yaml'), '--out', push, '--duration', '0.2', '--quiet']);
+  const names = mustRun(fulcrum, ['log-csv', path.join(push, 'run.flog'), '--list']).stdout.trim().split('\n').map((l) => l.split(' ')[0]);
+  const flog = fs.readFileSync(path.join(push, 'run.flog'));
+  const H = Number(flog.readBigUInt64LE(16));
+  flog.writeDoubleLE(200.0, 40 + H + 8 * names.indexOf('ext.torso.fx'));
+  fs.writeFileSync(path.join(push, 'run.flog'), flog);
+  const r3 = run(fulcrum, ['view', push]);
+  const a3 = statusesAgree(push, path.join(push, 'view.html'));
+  T.check('a log this build does not replay: statuses estimated from the counts, with a warning', r3.status === 0 &&
+    /contact point statuses estimated from the logged counts \(this build's replay differs from the log at step \d+\)/.test(r3.stderr) && a3.bad === 0,
+    r3.stderr.trim().split('\n').slice(-1)[0]);
 }
 
 // ---- a run that diverged ----------------------------------------------------------
