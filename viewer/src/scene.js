@@ -95,7 +95,8 @@ export function createScene(container, data) {
     new THREE.MeshStandardMaterial({ color: 0x4b535e, roughness: 0.95, side: THREE.DoubleSide,
       transparent: true, opacity: 0.92, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }));
   ground.add(plane);
-  const grid = new THREE.GridHelper(size, Math.round(size / 0.1), 0x8896a6, 0x66707c);
+  const cell = height > 1 ? 0.25 : 0.1;  // grid spacing [m]
+  const grid = new THREE.GridHelper(size, Math.round(size / cell), 0x8896a6, 0x66707c);
   grid.rotateX(Math.PI / 2);  // GridHelper lies in x-z
   grid.position.z = 0.0005;
   ground.add(grid);
