@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,9 +67,18 @@ bool insideHull(const std::vector<Vec3>& h, const Vec3& p) {
 
 bool wants(const OutputSpec& o, const char* g) { return std::find(o.signals.begin(), o.signals.end(), g) != o.signals.end(); }
 
+// ',' and the shortest round-trip text of x (as io::shortest), without a
+// temporary string.
 void csvAppend(std::string& out, double x) {
-  out += ',';
-  out += shortest(x);
+  if (!std::isfinite(x)) {
+    out += ',';
+    out += shortest(x);
+    return;
+  }
+  char b[40];
+  b[0] = ',';
+  const auto r = std::to_chars(b + 1, b + sizeof b, x);
+  out.append(b, r.ptr);
 }
 
 class Progress {
@@ -128,9 +138,8 @@ class TickKinematics : public RunObserver {
   void compute(const Runner& r, const VecX& q, const VecX& v) {
     const Model& m = r.world().model();
     const auto& soles = r.world().contact().soles();
-    forwardKinematics(m, d, q, v);
+    forwardKinematics(m, d, q, v);  // also the centroidal momentum (data.hg, data.com)
     updateFramePlacements(m, d);
-    computeCentroidalMomentum(m, d, q, v);
     Vec3 c = Vec3::Zero();
     corners_.clear();
     for (int k : r.supportSoles()) {
@@ -218,7 +227,8 @@ class SignalsCsv : public RunObserver {
         csvAppend(row_, ft.valid_zmp ? ft.zmp_sole.y() : 0.0);
         row_ += ft.valid_zmp ? ",1" : ",0";
         csvAppend(row_, ft.normal_force);
-        row_ += "," + std::to_string(wr[s].points_in_contact);
+        row_ += ',';
+        row_ += std::to_string(wr[s].points_in_contact);
       }
     if (g_angle_) {
       Transform X_WG;
