@@ -10,6 +10,7 @@ add_library(fulcrum_cli_commands STATIC
   cli/sim_commands.cpp
   cli/bode_command.cpp
   cli/run_command.cpp
+  cli/sweep_command.cpp
 )
 target_link_libraries(fulcrum_cli_commands PUBLIC
   fulcrum::engine fulcrum::robots fulcrum::io fulcrum::control fulcrum::scenario CLI11::CLI11 nlohmann_json::nlohmann_json fulcrum_internal_json)

@@ -13,6 +13,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev python3-matplotlib
   # The Python module (bindings/python) and its tests.
   python3-dev pybind11-dev python3-numpy python3-pytest
+  # Sweeps on a Dask cluster (fulcrum.sweep(client=...), docs/sweeps.md) and their tests.
+  python3-distributed python3-dask
   # The fuzz targets (libFuzzer) and sanitizer builds (scripts/fuzz.sh, sanitize.sh).
   clang libclang-rt-14-dev llvm
   libmujoco-dev libqhull-dev

@@ -126,3 +126,9 @@ fulcrum_add_test(test_urdf_policy urdf_policy_test.cpp)
 fulcrum_add_test(test_faults fault_test.cpp)
 add_dependencies(test_faults fulcrum)
 target_compile_definitions(test_faults PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# Sweeps (docs/sweeps.md): the sweep file, the variants, the thread pool, and
+# `fulcrum sweep` as a subprocess (jobs 1 = jobs 2, kill and --resume, --logs).
+fulcrum_add_test(test_sweep sweep_test.cpp PREFIX "sweep.")
+add_dependencies(test_sweep fulcrum)
+target_compile_definitions(test_sweep PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

@@ -5,6 +5,7 @@
 //   fulcrum demo
 //   fulcrum run SCENARIO.yaml [--out DIR] [--quiet] [--duration S] [--figures]
 //               [--checkpoint-at K --checkpoint FILE] [--resume FILE]
+//   fulcrum sweep SWEEP.yaml --out DIR [--jobs N] [--resume] [--logs] [--yes]
 //   fulcrum replay LOG.flog
 //   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE]
 //   fulcrum bode --controller 1dof|2dof --ke K [--freqs F1,F2,...] [--plot FILE.svg]
@@ -28,6 +29,7 @@
 #include "bode_command.h"
 #include "run_command.h"
 #include "sim_commands.h"
+#include "sweep_command.h"
 
 namespace {
 
@@ -66,6 +68,7 @@ int run(int argc, char** argv) {
   SimCommands sim(app);  // replay, log-csv (docs/logs.md)
   BodeCommand bode(app);  // bode (docs/control.md)
   RunCommand run_cmd(app);  // run (docs/scenarios.md)
+  SweepCommand sweep_cmd(app);  // sweep (docs/sweeps.md)
 
   // CLI11 would call a mistyped command a missing one: name it instead.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -73,8 +76,8 @@ int run(int argc, char** argv) {
     if (cmd == "simulate")
       return fail(kExitBadUsage, "unknown command 'simulate': JSON scenarios are gone; write the scenario in YAML "
                                  "(docs/scenarios.md) and use 'fulcrum run SCENARIO.yaml'");
-    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && cmd != "run" && !SimCommands::isCommand(cmd))
-      return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, run, " +
+    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && cmd != "run" && cmd != "sweep" && !SimCommands::isCommand(cmd))
+      return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, run, sweep, " +
                                      SimCommands::names() + ", bode; run 'fulcrum --help')");
   }
   try {
@@ -90,6 +93,7 @@ int run(int argc, char** argv) {
   if (sim.parsed()) return sim.run();
   if (bode.parsed()) return bode.run();
   if (run_cmd.parsed()) return run_cmd.run();
+  if (sweep_cmd.parsed()) return sweep_cmd.run();
   return fail(kExitBadUsage, "no command given (run 'fulcrum --help' for usage)");
 }
 

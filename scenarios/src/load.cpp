@@ -535,7 +535,7 @@ void parsePushes(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   if (!n.IsSequence()) c.fail("pushes", "expected a list of pushes, got " + kindName(n), n);
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string k = "pushes[" + std::to_string(i) + "]";
-    checkKeys(c, n[i], k, {"t", "duration", "link", "force", "point", "offset", "torque"});
+    checkKeys(c, n[i], k, {"t", "duration", "link", "force", "impulse", "direction_deg", "point", "offset", "torque"});
     PushSpec p;
     if (!n[i]["t"]) c.fail(k + ".t", "missing", n[i]);
     p.t = nonNegative(c, n[i], "t", k, 0.0);
@@ -545,6 +545,15 @@ void parsePushes(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
     p.link = text(c, n[i], "link", k, "");
     if (p.link.empty()) c.fail(k + ".link", "missing", n[i]);
     p.force = vec3(c, n[i], "force", k, Vec3::Zero());
+    // A horizontal push by its impulse [N s] and direction (degrees from +x
+    // towards +y): force = impulse / duration x (cos, sin, 0).
+    if (n[i]["impulse"] || n[i]["direction_deg"]) {
+      if (n[i]["force"]) c.fail(k + ".impulse", "give either force or impulse (with direction_deg), not both", n[i]["impulse"] ? n[i]["impulse"] : n[i]["direction_deg"]);
+      if (!n[i]["impulse"]) c.fail(k + ".impulse", "missing (direction_deg needs an impulse)", n[i]);
+      const double J = nonNegative(c, n[i], "impulse", k, 0.0);
+      const double a = number(c, n[i], "direction_deg", k, 0.0) * kDeg;
+      p.force = Vec3(std::cos(a), std::sin(a), 0.0) * (J / p.duration);
+    }
     p.torque = vec3(c, n[i], "torque", k, Vec3::Zero());
     if (n[i]["point"] && n[i]["offset"]) c.fail(k + ".point", "give either point (world) or offset (link frame), not both", n[i]["point"]);
     p.world_point = static_cast<bool>(n[i]["point"]);

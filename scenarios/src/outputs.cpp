@@ -456,9 +456,12 @@ class ProgressObserver : public RunObserver {
 }  // namespace
 
 struct RunOutputs::Impl {
-  Impl(const Runner& r, const std::string& log_path, const std::string& start_checkpoint)
+  Impl(const Runner& r, const std::string& log_path, const std::string& start_checkpoint, bool signals = true)
       : kin(r), csv(r, kin), sticks(r, kin), metrics(kin) {
-    observers = {&kin, &sticks, &csv, &metrics};
+    // Without the signals (a sweep's variant), the CSV texts are not built:
+    // the observers only read the runner, so the metrics are the same.
+    if (signals) observers = {&kin, &sticks, &csv, &metrics};
+    else observers = {&kin, &metrics};
     if (!log_path.empty()) {
       log.emplace(log_path, start_checkpoint);
       observers.push_back(&*log);
@@ -472,12 +475,20 @@ struct RunOutputs::Impl {
   std::vector<RunObserver*> observers;
 };
 
-RunOutputs::RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint)
-    : impl_(std::make_unique<Impl>(r, log_path, start_checkpoint)) {}
+RunOutputs::RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint, bool signals)
+    : impl_(std::make_unique<Impl>(r, log_path, start_checkpoint, signals)) {}
+
+struct RunOutputsAccess {
+  static RunOutputs::Impl& impl(RunOutputs& o) { return *o.impl_; }
+};
 RunOutputs::~RunOutputs() = default;
 const std::vector<RunObserver*>& RunOutputs::observers() const { return impl_->observers; }
 
-RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
+namespace {
+
+// runScenario (files = true) and runScenarioMetrics (files = false: no folder,
+// no CSV texts, the log only at opt.log_path).
+RunResult runWithOutputs(const ScenarioSpec& spec, const RunOptions& opt, bool files, const std::string& log_only) {
   namespace fs = std::filesystem;
   RunResult res;
   Runner r(spec);
@@ -495,18 +506,21 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   const long start = r.stepCount();
 
   std::error_code ec;
-  fs::create_directories(opt.out_dir, ec);
-  if (ec || !fs::is_directory(opt.out_dir, ec))
-    throw ScenarioError(opt.out_dir + ": cannot create the output folder: " + (ec ? ec.message() : "not a folder"));
+  if (files) {
+    fs::create_directories(opt.out_dir, ec);
+    if (ec || !fs::is_directory(opt.out_dir, ec))
+      throw ScenarioError(opt.out_dir + ": cannot create the output folder: " + (ec ? ec.message() : "not a folder"));
+  }
   const std::string dir = fs::path(opt.out_dir).string();
   auto file = [&](const char* n) { return (fs::path(dir) / n).string(); };
 
-  RunOutputs outputs(r, opt.write_log ? file("run.flog") : std::string(), start_checkpoint);
-  const TickKinematics& kin = outputs.impl_->kin;
-  const SignalsCsv& csv = outputs.impl_->csv;
-  const Sticks& sticks = outputs.impl_->sticks;
-  const Metrics& metrics = outputs.impl_->metrics;
-  const std::optional<LogObserver>& log = outputs.impl_->log;
+  const std::string log_path = files ? (opt.write_log ? file("run.flog") : std::string()) : log_only;
+  RunOutputs outputs(r, log_path, start_checkpoint, files);
+  const TickKinematics& kin = RunOutputsAccess::impl(outputs).kin;
+  const SignalsCsv& csv = RunOutputsAccess::impl(outputs).csv;
+  const Sticks& sticks = RunOutputsAccess::impl(outputs).sticks;
+  const Metrics& metrics = RunOutputsAccess::impl(outputs).metrics;
+  const std::optional<LogObserver>& log = RunOutputsAccess::impl(outputs).log;
   ProgressObserver progress(opt.progress);
   std::optional<CheckpointAt> ckpt;
   std::vector<RunObserver*> obs = outputs.observers();
@@ -556,20 +570,11 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   }
 
   if (log) {
-    res.files.push_back(file("run.flog"));
+    res.files.push_back(log_path);
     res.log_records = log->records();
     res.log_bytes = log->bytesWritten();
   }
-  sim::writeFileAtomic(file("signals.csv"), csv.text);
-  res.files.push_back(file("signals.csv"));
-  if (sticks.enabled()) {
-    sim::writeFileAtomic(file("sticks.csv"), sticks.text);
-    res.files.push_back(file("sticks.csv"));
-  }
   res.summary = s.dump(2) + "\n";
-  sim::writeFileAtomic(file("summary.json"), res.summary);
-  res.files.push_back(file("summary.json"));
-
   res.fell = metrics.fell;
   res.fell_reason = metrics.fell ? metrics.fell_reason : "";
   res.fell_time_s = metrics.fell ? metrics.fell_time : 0.0;
@@ -580,7 +585,26 @@ RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) {
   res.state_hash = sim::hex64(w.stateHash());
   res.run_hash = sim::hex64(metrics.run_hash);
   res.checkpoint_written = ckpt && ckpt->written;
+  if (!files) return res;
+  sim::writeFileAtomic(file("signals.csv"), csv.text);
+  res.files.push_back(file("signals.csv"));
+  if (sticks.enabled()) {
+    sim::writeFileAtomic(file("sticks.csv"), sticks.text);
+    res.files.push_back(file("sticks.csv"));
+  }
+  sim::writeFileAtomic(file("summary.json"), res.summary);
+  res.files.push_back(file("summary.json"));
   return res;
+}
+
+}  // namespace
+
+RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt) { return runWithOutputs(spec, opt, true, ""); }
+
+RunResult runScenarioMetrics(const ScenarioSpec& spec, const std::string& log_path) {
+  RunOptions opt;
+  opt.progress = false;
+  return runWithOutputs(spec, opt, false, log_path);
 }
 
 }  // namespace fulcrum::scenario

@@ -15,6 +15,11 @@ outputs::
     s.step(s.planned_steps); print(s.state_hash)
     summary = fulcrum.run_scenario("scenarios/humanoid_kick.yaml", "out/kick")
 
+Sweeps of scenario variants (docs/sweeps.md), on local threads or on a Dask
+cluster, with the rows of `fulcrum sweep`::
+
+    rows = fulcrum.sweep("scenarios/sweeps/backdrive_map.yaml", out_dir="out/map")
+
 Every failure of the engine raises fulcrum.Error (a RuntimeError) with the
 one-line message the fulcrum command-line tool prints; arrays of the wrong
 shape raise ValueError naming the expected shape. See docs/embedding.md.
@@ -37,7 +42,7 @@ from ._fulcrum import (  # noqa: F401  (re-exports)
     load_urdf,
     rnea,
 )
-from ._fulcrum import _run_scenario
+from ._fulcrum import _run_scenario, _sweep_info, _sweep_rows
 
 __all__ = [
     "Data",
@@ -52,6 +57,7 @@ __all__ = [
     "load_urdf",
     "rnea",
     "run_scenario",
+    "sweep",
 ]
 
 
@@ -72,3 +78,101 @@ def run_scenario(path, out_dir, duration=None):
                        RuntimeWarning, stacklevel=2)
     with open(_os.path.join(out_dir, "summary.json"), encoding="utf-8") as f:
         return _json.load(f)
+
+
+# ---- sweeps (docs/sweeps.md) -------------------------------------------------
+
+
+def _sweep_source(spec_or_path):
+    """(YAML text, name in messages, folder the base path starts from)."""
+    if isinstance(spec_or_path, dict):
+        # JSON is YAML: a dict spec needs no YAML library. A relative base
+        # path starts from the current folder.
+        return _json.dumps(spec_or_path), "<sweep dict>", _os.getcwd()
+    path = _os.fspath(spec_or_path)
+    if not _os.path.isfile(path):
+        raise Error(f"{path}: cannot open sweep file: no such file")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    return text, _os.path.basename(path), _os.path.dirname(_os.path.abspath(path))
+
+
+def _sweep_batch(text, source, base_dir, indices):
+    """One Dask task: the variants `indices` in this worker process, one
+    thread (a pure function of its arguments but for the wall times)."""
+    return _sweep_rows(text, source, base_dir, list(indices), 1)
+
+
+def _typed(text, metric):
+    if text == "":
+        return None
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _row_dict(info, row):
+    index, values, metrics, state_hash, error, wall, _steps, _line = row
+    d = {"index": index}
+    for k, v in zip(info["parameters"], values):
+        d[k] = _typed(v, False)
+    for k, v in zip(info["metrics"], metrics):
+        d[k] = _typed(v, True)
+    d["state_hash"] = state_hash
+    d["error"] = error
+    d["wall_time_s"] = wall
+    return d
+
+
+def _write_results(out_dir, header, rows):
+    _os.makedirs(out_dir, exist_ok=True)
+    path = _os.path.join(out_dir, "results.csv")
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="utf-8", newline="") as f:
+        f.write(header)
+        for row in rows:
+            f.write(row[7])
+    _os.replace(tmp, path)
+
+
+def sweep(spec_or_path, out_dir=None, jobs=0, client=None, batch_size=None, yes=False):
+    """Runs every variant of a sweep and returns one dict per variant, in index order.
+
+    `spec_or_path`: a sweep file, or the sweep as a dict (the file's YAML as
+    Python values). Each dict holds "index", the swept keys, the metrics,
+    "state_hash", "error" ("" when the variant ran to its end) and
+    "wall_time_s". With `out_dir`, also writes OUT_DIR/results.csv, the file
+    `fulcrum sweep` writes (the same bytes but for the wall_time_s column).
+
+    client=None: local threads (`jobs`, 0 = all cores), the GIL released.
+    A dask.distributed Client: batches of `batch_size` variants (default: four
+    batches per worker thread) are tasks, each run in a worker process on one
+    thread; a task of a lost worker is run again by Dask (same rows). Raises
+    fulcrum.Error on a bad sweep (one line naming the key), and when the sweep
+    has more variants than its max_variants unless `yes`.
+    """
+    text, source, base_dir = _sweep_source(spec_or_path)
+    info = _sweep_info(text, source, base_dir, bool(yes))
+    n = info["count"]
+    if client is None:
+        rows = _sweep_rows(text, source, base_dir, list(range(n)), int(jobs))
+    else:
+        if batch_size is None:
+            threads = max(1, sum(client.nthreads().values()))
+            batch_size = max(1, -(-n // (4 * threads)))
+        batches = [list(range(a, min(n, a + int(batch_size)))) for a in range(0, n, int(batch_size))]
+        futures = client.map(_sweep_batch, [text] * len(batches), [source] * len(batches),
+                             [base_dir] * len(batches), batches, pure=True)
+        rows = [row for batch in client.gather(futures) for row in batch]
+        if [r[0] for r in rows] != list(range(n)):
+            raise Error(f"{source}: the cluster returned the variants out of order or incomplete")
+    if out_dir is not None:
+        _write_results(_os.fspath(out_dir), info["header"], rows)
+    return [_row_dict(info, r) for r in rows]

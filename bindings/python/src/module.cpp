@@ -27,6 +27,7 @@
 #include "fulcrum/io/log.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "fulcrum/scenario/scenario.h"
+#include "fulcrum/scenario/sweep.h"
 #include "fulcrum/sim/world.h"
 #include "fulcrum/version.h"
 
@@ -538,4 +539,42 @@ PYBIND11_MODULE(_fulcrum, m) {
         return py::make_tuple(res.files, oneLine(res.error));
       },
       py::arg("path"), py::arg("out_dir"), py::arg("duration") = py::none());
+
+  // Sweeps (docs/sweeps.md): the sweep as the CLI reads it, and a batch of its
+  // variants run on local threads with the GIL released. fulcrum.sweep() and
+  // its Dask tasks are built on these two.
+  m.def(
+      "_sweep_info",
+      [](const std::string& text, const std::string& source, const std::string& base_dir, bool yes) {
+        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir);
+        sc::checkVariantCount(sp, yes);
+        py::dict d;
+        d["count"] = sp.count;
+        d["header"] = sc::csvHeader(sp);
+        std::vector<std::string> keys;
+        for (const auto& p : sp.params) keys.push_back(p.key);
+        d["parameters"] = keys;
+        d["metrics"] = sp.metrics;
+        return d;
+      },
+      py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("yes") = false);
+  m.def(
+      "_sweep_rows",
+      [](const std::string& text, const std::string& source, const std::string& base_dir, const std::vector<std::size_t>& indices,
+         unsigned jobs) {
+        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir);
+        for (std::size_t i : indices)
+          if (i >= sp.count) throw std::invalid_argument("variant " + std::to_string(i) + " is out of range (the sweep has " +
+                                                         std::to_string(sp.count) + ")");
+        std::vector<sc::SweepRow> rows;
+        {
+          py::gil_scoped_release release;
+          rows = sc::runVariants(sp, indices, jobs);
+        }
+        py::list out;
+        for (const sc::SweepRow& r : rows)
+          out.append(py::make_tuple(r.index, r.values, r.metrics, r.state_hash, r.error, r.wall_time_s, r.steps, sc::csvLine(r)));
+        return out;
+      },
+      py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("indices"), py::arg("jobs") = 0);
 }

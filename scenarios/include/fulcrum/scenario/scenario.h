@@ -392,7 +392,8 @@ struct RunResult {
 // onStart on observers(), Runner::stepObserved(observers()) per step, onFinish.
 class RunOutputs {
  public:
-  RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint = "");
+  // signals = false: without signals.csv's and sticks.csv's texts (a sweep's variant).
+  RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint = "", bool signals = true);
   ~RunOutputs();
   RunOutputs(const RunOutputs&) = delete;
   RunOutputs& operator=(const RunOutputs&) = delete;
@@ -401,12 +402,17 @@ class RunOutputs {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  friend RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt);
+  friend struct RunOutputsAccess;  // runScenario's and runScenarioMetrics' (outputs.cpp)
 };
 
 // Runs the scenario and writes DIR/run.flog, signals.csv, sticks.csv and
 // summary.json (each atomically), and the checkpoint if asked. Throws
 // ScenarioError / sim::LogError.
 RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt);
+// The same run without the output folder: no signals.csv, sticks.csv or
+// summary.json (RunResult::summary has the summary's text, wall time
+// included), and the log only when log_path is not empty. The metrics and
+// hashes are those of runScenario (a sweep's variant, scenario/sweep.h).
+RunResult runScenarioMetrics(const ScenarioSpec& spec, const std::string& log_path = "");
 
 }  // namespace fulcrum::scenario
