@@ -2,14 +2,15 @@
 """Figures of a sweep's results.csv (`fulcrum sweep`, fulcrum.sweep; docs/sweeps.md).
 
     python3 scripts/plot_sweep.py DIR/results.csv --x KEY [--y KEY] --metric M
-            [--by KEY] [--where KEY=VALUE ...] [--title TEXT] --out FIG.png|svg
+            [--by KEY] [--where KEY=VALUE ...] [--mean] [--title TEXT] --out FIG.png|svg
 
 --x and --y: a map of the metric over two swept parameters, with a colour bar
 (one panel per value of --by, sharing the colour scale).
 --x alone: a line plot of the metric, one line per value of --by (e.g.
 controller.balance.kind: 1dof vs 2dof).
 Every other swept parameter must be fixed with --where KEY=VALUE (or take one
-value). Booleans (fell) are drawn as 0/1; empty cells (null metrics, variants
+value), or averaged over with --mean (e.g. over noise seeds: with fell, the
+fraction of the runs that fell). Booleans (fell) are drawn as 0/1; empty cells (null metrics, variants
 with an error) as gaps. Needs Debian's python3-matplotlib.
 """
 import argparse
@@ -53,6 +54,7 @@ def main(argv=None):
     ap.add_argument("--metric", required=True)
     ap.add_argument("--by")
     ap.add_argument("--where", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--mean", action="store_true", help="average the metric over the rows of a cell")
     ap.add_argument("--title")
     ap.add_argument("--cmap", default="viridis")
     ap.add_argument("--out", required=True)
@@ -95,6 +97,8 @@ def main(argv=None):
         return [r for r in rows if not a.by or value(r[a.by]) == bv]
 
     def check_unique(rs, keys):
+        if a.mean:
+            return
         seen = set()
         for r in rs:
             t = tuple(r[k] for k in keys)
@@ -108,17 +112,22 @@ def main(argv=None):
         fig, axes = plt.subplots(1, len(by_values), figsize=(fig_w, 4.2), squeeze=False, constrained_layout=True)
         vals = [value(r[a.metric]) for r in rows if isinstance(value(r[a.metric]), float)]
         vmin, vmax = (min(vals), max(vals)) if vals else (0.0, 1.0)
+        if a.metric == "fell" or (vals and all(v in (0.0, 1.0) for v in vals)):
+            vmin, vmax = 0.0, 1.0
         im = None
         for ax, bv in zip(axes[0], by_values):
             rs = sel(bv)
             check_unique(rs, (a.x, a.y) + ((a.by,) if a.by else ()))
             xs = sorted({value(r[a.x]) for r in rs}, key=order_key)
             ys = sorted({value(r[a.y]) for r in rs}, key=order_key)
-            grid = [[float("nan")] * len(xs) for _ in ys]
+            sums = [[[0.0, 0] for _ in xs] for _ in ys]
             for r in rs:
                 m = value(r[a.metric])
                 if isinstance(m, float):
-                    grid[ys.index(value(r[a.y]))][xs.index(value(r[a.x]))] = m
+                    cell = sums[ys.index(value(r[a.y]))][xs.index(value(r[a.x]))]
+                    cell[0] += m
+                    cell[1] += 1
+            grid = [[c[0] / c[1] if c[1] else float("nan") for c in row] for row in sums]
             im = ax.imshow(grid, origin="lower", aspect="auto", cmap=a.cmap, vmin=vmin, vmax=vmax,
                            extent=None, interpolation="nearest")
             ax.set_xticks(range(len(xs)))
@@ -135,9 +144,15 @@ def main(argv=None):
         for bv in by_values:
             rs = sel(bv)
             check_unique(rs, (a.x,) + ((a.by,) if a.by else ()))
-            pts = sorted(((value(r[a.x]), value(r[a.metric])) for r in rs), key=lambda p: order_key(p[0]))
-            xs = [p[0] for p in pts]
-            ys = [p[1] if isinstance(p[1], float) else float("nan") for p in pts]
+            cells = {}
+            for r in rs:
+                m = value(r[a.metric])
+                c = cells.setdefault(value(r[a.x]), [0.0, 0])
+                if isinstance(m, float):
+                    c[0] += m
+                    c[1] += 1
+            xs = sorted(cells, key=order_key)
+            ys = [cells[x][0] / cells[x][1] if cells[x][1] else float("nan") for x in xs]
             label = None if bv is None else (f"{a.by} = {bv:g}" if isinstance(bv, float) else f"{a.by} = {bv}")
             ax.plot(xs, ys, marker="o", label=label)
         ax.set_xlabel(a.x)

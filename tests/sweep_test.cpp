@@ -235,6 +235,33 @@ TEST(SweepRun, DivergingVariantIsARow) {
   EXPECT_EQ(csvLine(rows[1]).find('\n'), csvLine(rows[1]).size() - 1);
 }
 
+// pushes[i].impulse and direction_deg (docs/scenarios.md, "pushes"): the
+// force is impulse / duration along the direction; force and impulse together
+// are refused.
+TEST(PushByImpulse, ForceFromImpulseAndDirection) {
+  const std::string head = "robot: {urdf: " + std::string(FULCRUM_SOURCE_DIR) + "/robots/models/paper_pendulum.urdf}\n";
+  const ScenarioSpec s = parseScenarioText(head + "pushes: [{t: 1, duration: 0.01, link: foot, impulse: 2, direction_deg: 90}]\n",
+                                           "p.yaml", ".");
+  ASSERT_EQ(s.pushes.size(), 1u);
+  EXPECT_EQ(s.pushes[0].force.y(), 200.0);
+  EXPECT_EQ(s.pushes[0].force.x(), std::cos(M_PI / 2) * 200.0);
+  EXPECT_EQ(s.pushes[0].force.z(), 0.0);
+  const ScenarioSpec d = parseScenarioText(head + "pushes: [{t: 1, duration: 0.5, link: foot, impulse: 3}]\n", "p.yaml", ".");
+  EXPECT_EQ(d.pushes[0].force, Vec3(6.0, 0.0, 0.0));
+  for (const auto& [yaml, want] : std::vector<std::pair<std::string, std::string>>{
+           {"pushes: [{t: 1, link: foot, impulse: 2, force: [1, 0, 0]}]\n",
+            "p.yaml: pushes[0].impulse: give either force or impulse (with direction_deg), not both"},
+           {"pushes: [{t: 1, link: foot, direction_deg: 30}]\n", "p.yaml: pushes[0].impulse: missing"},
+           {"pushes: [{t: 1, link: foot, impulse: -1}]\n", "p.yaml: pushes[0].impulse: expected a number >= 0, got -1"}}) {
+    try {
+      parseScenarioText(head + yaml, "p.yaml", ".");
+      ADD_FAILURE() << "no error for " << yaml;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(want, 0), 0u) << e.what();
+    }
+  }
+}
+
 // ---- the command -----------------------------------------------------------
 
 TEST(SweepCli, JobsOneAndTwoWriteTheSameFile) {

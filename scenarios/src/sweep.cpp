@@ -334,7 +334,7 @@ std::string csvField(const std::string& s) {
 
 // ---- the sweep file ------------------------------------------------------------
 
-SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir) {
+SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir, bool check_values) {
   namespace fs = std::filesystem;
   const Ctx c{source};
   SweepSpec sp;
@@ -454,7 +454,7 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
   // Every value of every parameter through the scenario loader (the others at
   // their first values): an unknown key or a bad value is an error of the file.
   std::vector<std::size_t> choice(sp.params.size(), 0);
-  for (std::size_t p = 0; p < sp.params.size(); ++p) {
+  for (std::size_t p = 0; check_values && p < sp.params.size(); ++p) {
     std::set<std::string> seen;
     for (std::size_t v = 0; v < sp.params[p].values.size(); ++v) {
       if (!seen.insert(sp.params[p].values[v]).second) continue;

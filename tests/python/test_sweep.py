@@ -6,6 +6,7 @@ import csv
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -68,6 +69,26 @@ def test_python_file_equals_cli_file(tmp_path, local_rows):
     py = csv_without_wall(tmp_path / "py" / "results.csv")
     assert py == csv_without_wall(tmp_path / "cli" / "results.csv")
     assert len(py) == 13
+
+
+def test_plot_sweep_figures(tmp_path):
+    fulcrum.sweep(str(GRID), out_dir=tmp_path)
+    script = str(SOURCE_DIR / "scripts" / "plot_sweep.py")
+    res = str(tmp_path / "results.csv")
+    subprocess.run([sys.executable, script, res, "--x", "ground.frequency_hz", "--y", "ground.amplitude_deg",
+                    "--metric", "torque_rms_error", "--by", "controller.balance.kind", "--out", str(tmp_path / "map.svg")],
+                   check=True, capture_output=True)
+    svg = (tmp_path / "map.svg").read_text()
+    assert "<svg" in svg and "torque_rms_error" in svg and "controller.balance.kind = 2dof" in svg
+    subprocess.run([sys.executable, script, res, "--x", "ground.amplitude_deg", "--metric", "foot_lift_time_s",
+                    "--by", "controller.balance.kind", "--where", "ground.frequency_hz=2", "--out", str(tmp_path / "l.png")],
+                   check=True, capture_output=True)
+    assert (tmp_path / "l.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # A parameter left free (frequency) without --where or --mean is an error, not a wrong figure.
+    bad = subprocess.run([sys.executable, script, res, "--x", "ground.amplitude_deg", "--metric", "foot_lift_time_s",
+                          "--by", "controller.balance.kind", "--out", str(tmp_path / "x.png")], capture_output=True, text=True)
+    assert bad.returncode != 0 and "several rows per" in bad.stderr
+    assert not (tmp_path / "x.png").exists()
 
 
 distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (Debian: python3-distributed)")

@@ -99,8 +99,9 @@ def _sweep_source(spec_or_path):
 
 def _sweep_batch(text, source, base_dir, indices):
     """One Dask task: the variants `indices` in this worker process, one
-    thread (a pure function of its arguments but for the wall times)."""
-    return _sweep_rows(text, source, base_dir, list(indices), 1)
+    thread (a pure function of its arguments but for the wall times). The
+    client checked the sweep's values; the task does not again."""
+    return _sweep_rows(text, source, base_dir, list(indices), 1, False)
 
 
 def _typed(text, metric):
@@ -162,7 +163,7 @@ def sweep(spec_or_path, out_dir=None, jobs=0, client=None, batch_size=None, yes=
     info = _sweep_info(text, source, base_dir, bool(yes))
     n = info["count"]
     if client is None:
-        rows = _sweep_rows(text, source, base_dir, list(range(n)), int(jobs))
+        rows = _sweep_rows(text, source, base_dir, list(range(n)), int(jobs), False)  # checked by _sweep_info
     else:
         if batch_size is None:
             threads = max(1, sum(client.nthreads().values()))

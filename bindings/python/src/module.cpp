@@ -561,8 +561,8 @@ PYBIND11_MODULE(_fulcrum, m) {
   m.def(
       "_sweep_rows",
       [](const std::string& text, const std::string& source, const std::string& base_dir, const std::vector<std::size_t>& indices,
-         unsigned jobs) {
-        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir);
+         unsigned jobs, bool check) {
+        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir, check);
         for (std::size_t i : indices)
           if (i >= sp.count) throw std::invalid_argument("variant " + std::to_string(i) + " is out of range (the sweep has " +
                                                          std::to_string(sp.count) + ")");
@@ -576,5 +576,6 @@ PYBIND11_MODULE(_fulcrum, m) {
           out.append(py::make_tuple(r.index, r.values, r.metrics, r.state_hash, r.error, r.wall_time_s, r.steps, sc::csvLine(r)));
         return out;
       },
-      py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("indices"), py::arg("jobs") = 0);
+      py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("indices"), py::arg("jobs") = 0,
+      py::arg("check") = true);
 }

@@ -56,9 +56,11 @@ struct SweepSpec {
 
 // Parses sweep YAML text (`source` names it in errors, `base_dir` is where the
 // base scenario's path starts) or a file. Checks every parameter value against
-// the scenario loader (with the other parameters at their first values).
+// the scenario loader (with the other parameters at their first values)
+// unless check_values is false (a Dask task of a sweep its client checked).
 // Throws ScenarioError.
-SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir);
+SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir,
+                         bool check_values = true);
 SweepSpec loadSweep(const std::string& path);
 // Throws ScenarioError when spec.count > spec.max_variants (unless `yes`).
 void checkVariantCount(const SweepSpec& spec, bool yes);
