@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Sweep throughput (docs/performance.md, "Sweeps"): variant-steps per second
-of the humanoid push-recovery study (scenarios/sweeps/push_recovery.yaml, its
-first N variants' grid cut to N by a zip) on 1 and 2 local threads and on a
+of the humanoid push-recovery study's variants (scenarios/sweeps/push_recovery.yaml:
+the one-legged humanoid, a 10 ms torso push at t = 1 s, 2.5 s each; here N
+directions at 1.5 N s, 2DOF) on 1 and 2 local threads and on a
 Dask LocalCluster (2 worker processes x 1 thread, loopback), and the Dask
 overhead per variant (a sweep of 1-step variants through the cluster vs local).
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/sweep_throughput.py [--variants 16] [--repeat 1]
+    PYTHONPATH=build/python /usr/bin/python3 bench/sweep_throughput.py [--variants 16] [--duration 2.5]
 
 Prints one line per configuration. A measurement, not a test: the numbers
 depend on the machine and its load.
@@ -40,20 +41,31 @@ def timed(f):
     return time.perf_counter() - t0, rows
 
 
+def cpu_timed(f):
+    # Wall time and this process's CPU time (all threads): CPU / wall is the
+    # parallelism the machine gave the run.
+    c0, t0 = time.process_time(), time.perf_counter()
+    rows = f()
+    return time.perf_counter() - t0, time.process_time() - c0, rows
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--variants", type=int, default=16)
     ap.add_argument("--duration", type=float, default=2.5)
     ap.add_argument("--overhead-variants", type=int, default=200)
     a = ap.parse_args()
+    with open("/proc/loadavg") as f:
+        print(f"load average before: {' '.join(f.read().split()[:3])}, cores: {os.cpu_count()}")
     s = spec(a.variants, a.duration)
     results = {}
     for jobs in (1, 2):
-        wall, rows = timed(lambda: fulcrum.sweep(s, jobs=jobs))
+        wall, cpu, rows = cpu_timed(lambda: fulcrum.sweep(s, jobs=jobs))
         steps = sum(r["steps"] for r in rows)
         results[jobs] = rows
         print(f"local jobs={jobs}: {len(rows)} variants, {steps} steps in {wall:.2f} s: "
-              f"{steps / wall:,.0f} variant-steps/s, {wall / len(rows):.3f} s per variant")
+              f"{steps / wall:,.0f} variant-steps/s, {wall / len(rows):.3f} s per variant; "
+              f"CPU {cpu:.2f} s (CPU/wall {cpu / wall:.2f}), {steps / cpu:,.0f} variant-steps per CPU second")
     try:
         import distributed
     except ImportError:
@@ -83,6 +95,8 @@ def main():
     finally:
         client.close()
         cluster.close()
+        with open("/proc/loadavg") as f:
+            print(f"load average after: {' '.join(f.read().split()[:3])}")
 
 
 if __name__ == "__main__":
