@@ -91,11 +91,10 @@ def test_plot_sweep_figures(tmp_path):
     assert not (tmp_path / "x.png").exists()
 
 
-distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (Debian: python3-distributed)")
-
-
 @pytest.fixture(scope="module")
 def client():
+    # Only the Dask tests skip without dask.distributed; the ones above run.
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (Debian: python3-distributed)")
     cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1, host="127.0.0.1",
                                        dashboard_address=None)
     c = distributed.Client(cluster)
