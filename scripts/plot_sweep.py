@@ -107,7 +107,7 @@ def main(argv=None):
                      f"(columns that vary: {', '.join(sorted(metric_cols))})")
             seen.add(t)
 
-    fig_w = 5.2 * len(by_values) if a.y else 6.4
+    fig_w = max(6.4, 5.2 * len(by_values)) if a.y else 6.4
     if a.y:
         fig, axes = plt.subplots(1, len(by_values), figsize=(fig_w, 4.2), squeeze=False, constrained_layout=True)
         vals = [value(r[a.metric]) for r in rows if isinstance(value(r[a.metric]), float)]
