@@ -11,7 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <thread>
 
 #include "common.h"
 #include "fulcrum/scenario/sweep.h"
@@ -159,7 +158,7 @@ int SweepCommand::run() const {
     std::vector<std::size_t> todo;
     for (std::size_t i = start; i < sp.count; ++i) todo.push_back(i);
     SweepProgress progress(sp.count, start, quiet_);
-    std::size_t done = start, errors = 0, fell = 0;
+    std::size_t done = start, errors = 0;
     long steps = 0;
     const auto t0 = std::chrono::steady_clock::now();
     scenario::runVariants(sp, todo, jobs_, [&](const scenario::SweepRow& row) {
@@ -173,7 +172,6 @@ int SweepCommand::run() const {
     if (::fsync(fd) != 0) throw InputError(part_path + ": cannot sync: " + std::strerror(errno));
     fs::rename(part_path, final_path, ec);
     if (ec) throw InputError(final_path + ": cannot rename " + part_path + ": " + ec.message());
-    (void)fell;
     if (!quiet_) {
       char buf[160];
       std::snprintf(buf, sizeof buf, "%zu variants (%zu run now, %zu with an error), %ld steps in %.2f s: %.0f variant-steps/s\n",
