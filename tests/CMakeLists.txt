@@ -147,3 +147,8 @@ if(FULCRUM_NODE)
 else()
   message(STATUS "node not found: the viewer tests (viewer.cli, viewer.browser) are not registered (scripts/setup.sh installs nodejs)")
 endif()
+# Sweeps (docs/sweeps.md): the sweep file, the variants, the thread pool, and
+# `fulcrum sweep` as a subprocess (jobs 1 = jobs 2, kill and --resume, --logs).
+fulcrum_add_test(test_sweep sweep_test.cpp PREFIX "sweep.")
+add_dependencies(test_sweep fulcrum)
+target_compile_definitions(test_sweep PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")

@@ -6,6 +6,7 @@
 //   fulcrum run SCENARIO.yaml [--out DIR] [--quiet] [--duration S] [--figures]
 //               [--checkpoint-at K --checkpoint FILE] [--resume FILE]
 //   fulcrum view RUN [--out FILE.html] [--fps N] [--signals LIST]
+//   fulcrum sweep SWEEP.yaml --out DIR [--jobs N] [--resume] [--logs] [--yes]
 //   fulcrum replay LOG.flog
 //   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE]
 //   fulcrum bode --controller 1dof|2dof --ke K [--freqs F1,F2,...] [--plot FILE.svg]
@@ -30,6 +31,7 @@
 #include "run_command.h"
 #include "sim_commands.h"
 #include "view_command.h"
+#include "sweep_command.h"
 
 namespace {
 
@@ -69,6 +71,7 @@ int run(int argc, char** argv) {
   BodeCommand bode(app);  // bode (docs/control.md)
   RunCommand run_cmd(app);  // run (docs/scenarios.md)
   ViewCommand view_cmd(app);  // view (docs/viewer.md)
+  SweepCommand sweep_cmd(app);  // sweep (docs/sweeps.md)
 
   // CLI11 would call a mistyped command a missing one: name it instead.
   if (argc >= 2 && argv[1][0] != '-') {
@@ -76,8 +79,9 @@ int run(int argc, char** argv) {
     if (cmd == "simulate")
       return fail(kExitBadUsage, "unknown command 'simulate': JSON scenarios are gone; write the scenario in YAML "
                                  "(docs/scenarios.md) and use 'fulcrum run SCENARIO.yaml'");
-    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && cmd != "run" && cmd != "view" && !SimCommands::isCommand(cmd))
-      return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, run, view, " +
+    if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && cmd != "run" && cmd != "view" &&
+        cmd != "sweep" && !SimCommands::isCommand(cmd))
+      return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, run, view, sweep, " +
                                      SimCommands::names() + ", bode; run 'fulcrum --help')");
   }
   try {
@@ -94,6 +98,7 @@ int run(int argc, char** argv) {
   if (bode.parsed()) return bode.run();
   if (run_cmd.parsed()) return run_cmd.run();
   if (view_cmd.parsed()) return view_cmd.run();
+  if (sweep_cmd.parsed()) return sweep_cmd.run();
   return fail(kExitBadUsage, "no command given (run 'fulcrum --help' for usage)");
 }
 
