@@ -30,8 +30,8 @@
 #include "bode_command.h"
 #include "run_command.h"
 #include "sim_commands.h"
-#include "view_command.h"
 #include "sweep_command.h"
+#include "view_command.h"
 
 namespace {
 
