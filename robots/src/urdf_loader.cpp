@@ -190,9 +190,9 @@ void checkJointGraph(const std::string& xml, const std::string& src) {
   }
 }
 
-}  // namespace
-
-UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const UrdfOptions& options) {
+// The pre-checks, then urdfdom's parse under the parser lock with its log
+// collected: any logged error is a failure, named with the file.
+urdf::ModelInterfaceSharedPtr parseChecked(const std::string& xml, const std::string& src) {
   if (xml.find_first_not_of(" \t\r\n") == std::string::npos) throw ModelError(src + ": empty file");
   checkJointGraph(xml, src);
   urdf::ModelInterfaceSharedPtr urdf_model;
@@ -218,6 +218,13 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
   if (!urdf_model || !errors.empty()) {
     throw ModelError(src + ": invalid URDF: " + (errors.empty() ? std::string("parser failed") : trimmed(errors)));
   }
+  return urdf_model;
+}
+
+}  // namespace
+
+UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const UrdfOptions& options) {
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseChecked(xml, src);
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) throw ModelError(src + ": invalid URDF: no root link");
   // urdfdom accepts a link that is the child of two joints (a kinematic loop)
@@ -257,24 +264,7 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
 }
 
 std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::string& src) {
-  checkJointGraph(xml, src);
-  urdf::ModelInterfaceSharedPtr urdf_model;
-  std::string errors;
-  {
-    std::lock_guard<std::mutex> lock(parserMutex());
-    Collector collector;
-    console_bridge::useOutputHandler(&collector);
-    try {
-      urdf_model = urdf::parseURDF(xml);
-    } catch (const std::exception& e) {
-      collector.errors += std::string(collector.errors.empty() ? "" : "; ") + e.what();
-      urdf_model.reset();
-    }
-    console_bridge::restorePreviousOutputHandler();
-    errors = collector.errors;
-  }
-  if (!urdf_model || !errors.empty())
-    throw ModelError(src + ": invalid URDF: " + (errors.empty() ? std::string("parser failed") : trimmed(errors)));
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseChecked(xml, src);
   std::vector<LinkVisuals> out;
   // Links in name order (urdfdom keeps them in a map): deterministic output.
   for (const auto& [name, lp] : urdf_model->links_) {

@@ -14,66 +14,19 @@
 
 #include "fulcrum/io/log.h"
 #include "fulcrum/scenario/scenario.h"
+#include "yaml_check.h"
 
 namespace fulcrum::scenario {
 namespace {
 
+using detail::checkKeys;
+using detail::Ctx;
+using detail::join;
+using detail::kindName;
+using detail::requireMap;
+using detail::toDouble;
+
 constexpr double kDeg = M_PI / 180.0;
-
-struct Ctx {
-  std::string source;
-
-  [[noreturn]] void fail(const std::string& key, const std::string& msg, const YAML::Node& n = YAML::Node()) const {
-    std::string s = source + ": " + (key.empty() ? "" : key + ": ") + msg;
-    if (n.Mark().line >= 0) s += " (line " + std::to_string(n.Mark().line + 1) + ")";
-    throw ScenarioError(s);
-  }
-};
-
-std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-
-std::string kindName(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
-  }
-}
-
-void requireMap(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsMap()) c.fail(key, "expected a mapping, got " + kindName(n), n);
-}
-
-// Every key of a mapping must be one of `allowed`.
-void checkKeys(const Ctx& c, const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) {
-  requireMap(c, n, key);
-  std::set<std::string> seen;
-  for (const auto& kv : n) {
-    const std::string k = kv.first.Scalar();
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || k == a;
-    if (!ok) {
-      std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      c.fail(join(key, k), "unknown key (expected one of: " + list + ")", kv.first);
-    }
-    if (!seen.insert(k).second) c.fail(join(key, k), "key given twice", kv.first);
-  }
-}
-
-double toDouble(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) c.fail(key, "expected a number, got " + kindName(n), n);
-  const std::string s = n.Scalar();
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(x))
-    c.fail(key, "expected a finite number, got '" + s + "'", n);
-  if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + sim::shortest(x) + " (magnitude above 1e9)", n);
-  return x;
-}
 
 double number(const Ctx& c, const YAML::Node& map, const char* k, const std::string& key, double dflt) {
   const YAML::Node n = map[k];

@@ -19,56 +19,20 @@
 #include <yaml-cpp/yaml.h>
 
 #include "fulcrum/io/log.h"
+#include "yaml_check.h"
 
 namespace fulcrum::scenario {
 namespace {
 
 constexpr std::size_t kMaxCount = 1000000000;  // variants of any sweep, and values of one parameter
 
-struct Ctx {
-  std::string source;
-  [[noreturn]] void fail(const std::string& key, const std::string& msg, const YAML::Node& n = YAML::Node()) const {
-    std::string s = source + ": " + (key.empty() ? "" : key + ": ") + msg;
-    if (n.Mark().line >= 0) s += " (line " + std::to_string(n.Mark().line + 1) + ")";
-    throw ScenarioError(s);
-  }
-};
-
-std::string kindName(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
-  }
-}
-
-void checkKeys(const Ctx& c, const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) {
-  if (!n.IsMap()) c.fail(key, "expected a mapping, got " + kindName(n), n);
-  std::set<std::string> seen;
-  for (const auto& kv : n) {
-    const std::string k = kv.first.Scalar();
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || k == a;
-    if (!ok) {
-      std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      c.fail(key.empty() ? k : key + "." + k, "unknown key (expected one of: " + list + ")", kv.first);
-    }
-    if (!seen.insert(k).second) c.fail(key.empty() ? k : key + "." + k, "key given twice", kv.first);
-  }
-}
+using detail::checkKeys;
+using detail::Ctx;
+using detail::kindName;
 
 double number(const Ctx& c, const YAML::Node& n, const std::string& key) {
   if (!n) c.fail(key, "missing");
-  if (!n.IsScalar()) c.fail(key, "expected a number, got " + kindName(n), n);
-  const std::string s = n.Scalar();
-  char* end = nullptr;
-  const double x = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(x) || std::abs(x) > kMaxMagnitude)
-    c.fail(key, "expected a finite number, got '" + s + "'", n);
-  return x;
+  return detail::toDouble(c, n, key);
 }
 
 std::size_t count(const Ctx& c, const YAML::Node& n, const std::string& key, double lo, double hi) {
