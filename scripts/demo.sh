@@ -3,6 +3,7 @@
 # project's 26-DOF humanoid — standing on the right leg, the left leg swings
 # while the right ankle balances — with its figures, summary and 3D replay page.
 set -euo pipefail
+FULCRUM_SETUP=demo
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 OUT="$FULCRUM_ROOT/out/humanoid_kick"
 "$BUILD_DIR/apps/fulcrum" run "$FULCRUM_ROOT/scenarios/humanoid_kick.yaml" --out "$OUT" --figures --view

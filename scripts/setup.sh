@@ -1,16 +1,27 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Fulcrum needs (only the missing ones), then
 # configures and builds a release build in ./build. Sourced by demo.sh/test.sh.
+#
+# FULCRUM_SETUP=demo (set by demo.sh): only what the demo needs, the CLI and
+# its libraries, matplotlib for the figures and the viewer's JavaScript; no
+# tests, benchmarks, peer engines, Python module, sanitizer or fuzz toolchain.
+# Anything else (test.sh): everything, and every target built.
 set -euo pipefail
 
 FULCRUM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${FULCRUM_BUILD_DIR:-$FULCRUM_ROOT/build}"
+SETUP_MODE="${FULCRUM_SETUP:-all}"
 
-PACKAGES=(
+# What the CLI, its libraries and `fulcrum run --figures --view` need.
+DEMO_PACKAGES=(
   build-essential cmake pkg-config
-  libeigen3-dev liburdfdom-dev liburdfdom-tools
+  libeigen3-dev liburdfdom-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
+  python3-matplotlib
+)
+PACKAGES=(
+  "${DEMO_PACKAGES[@]}"
+  liburdfdom-tools
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev python3-matplotlib
   # The Python module (bindings/python) and its tests.
   python3-dev pybind11-dev python3-numpy python3-pytest
   # Sweeps on a Dask cluster (fulcrum.sweep(client=...), docs/sweeps.md) and their tests.
@@ -25,6 +36,9 @@ PACKAGES=(
   # Node 20 and npm are used when present; else Debian's nodejs and npm.
   chromium
 )
+if [ "$SETUP_MODE" = demo ]; then
+  PACKAGES=("${DEMO_PACKAGES[@]}")
+fi
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   PACKAGES+=(nodejs npm)
 fi
@@ -55,5 +69,16 @@ if [ ! -f "$VIEWER_DIR/node_modules/.package-lock.json" ] ||
 fi
 
 JOBS="$(nproc 2>/dev/null || echo 2)"
-cmake -S "$FULCRUM_ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${FULCRUM_CMAKE_ARGS:-}
-cmake --build "$BUILD_DIR" -j "$JOBS"
+if [ "$SETUP_MODE" = demo ]; then
+  # The same build folder as the tests: the options are set both ways, so a
+  # later test.sh turns the rest on and builds only what is missing.
+  PARTS=OFF
+  TARGETS=(--target fulcrum)
+else
+  PARTS=ON
+  TARGETS=()
+fi
+cmake -S "$FULCRUM_ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release \
+  -DFULCRUM_BUILD_TESTS=$PARTS -DFULCRUM_BUILD_BENCH=$PARTS -DFULCRUM_PEERS=$PARTS \
+  -DFULCRUM_PYTHON=$PARTS -DFULCRUM_ORACLE_MUJOCO=$PARTS ${FULCRUM_CMAKE_ARGS:-}
+cmake --build "$BUILD_DIR" -j "$JOBS" "${TARGETS[@]}"
