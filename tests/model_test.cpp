@@ -207,7 +207,7 @@ Model chain(const Vec3& third_axis, const Inertia& second) {
 
 // Derived data cannot go stale: the arrays they depend on are read-only, and
 // the setters recompute them, so rnea(aba(tau)) = tau after any change (an
-// editable inertia used to leave the 6x6 cache behind: 0.529 instead of 1).
+// inertia written past its setter would leave the 6x6 cache behind).
 static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().inertia[0])), Inertia>);
 static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().axis[0])), Vec3>);
 static_assert(!std::is_assignable_v<decltype((std::declval<Model&>().Xtree[0])), Transform>);

@@ -77,8 +77,8 @@ int run(int argc, char** argv) {
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string cmd = argv[1];
     if (cmd == "simulate")
-      return fail(kExitBadUsage, "unknown command 'simulate': JSON scenarios are gone; write the scenario in YAML "
-                                 "(docs/scenarios.md) and use 'fulcrum run SCENARIO.yaml'");
+      return fail(kExitBadUsage, "unknown command 'simulate': scenarios are YAML files (docs/scenarios.md), "
+                                 "run by 'fulcrum run SCENARIO.yaml'");
     if (cmd != "info" && cmd != "dynamics" && cmd != "demo" && cmd != "bode" && cmd != "run" && cmd != "view" &&
         cmd != "sweep" && !SimCommands::isCommand(cmd))
       return fail(kExitBadUsage, "unknown command '" + cmd + "' (expected info, dynamics, demo, run, view, sweep, " +
