@@ -152,3 +152,9 @@ endif()
 fulcrum_add_test(test_sweep sweep_test.cpp PREFIX "sweep.")
 add_dependencies(test_sweep fulcrum)
 target_compile_definitions(test_sweep PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# docs/cli.md's synopsis and apps/cli/main.cpp's usage comment list every
+# command and option of `fulcrum --help`, and nothing else.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME cli.usage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_test.py
+         $<TARGET_FILE:fulcrum> ${PROJECT_SOURCE_DIR})

@@ -1,15 +1,19 @@
 // fulcrum: command-line front end of the Fulcrum dynamics engine.
 //
-//   fulcrum info MODEL.urdf [--floating] [--json]
+//   fulcrum info MODEL.urdf [--floating] [--json] [INERTIA FLAGS]
 //   fulcrum dynamics MODEL.urdf --input STATES.json [--floating] [--output FILE] [--compact]
+//         [INERTIA FLAGS]
 //   fulcrum demo
-//   fulcrum run SCENARIO.yaml [--out DIR] [--quiet] [--duration S] [--figures]
-//               [--checkpoint-at K --checkpoint FILE] [--resume FILE]
-//   fulcrum view RUN [--out FILE.html] [--fps N] [--signals LIST]
-//   fulcrum sweep SWEEP.yaml --out DIR [--jobs N] [--resume] [--logs] [--yes]
-//   fulcrum replay LOG.flog
-//   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE]
-//   fulcrum bode --controller 1dof|2dof --ke K [--freqs F1,F2,...] [--plot FILE.svg]
+//   fulcrum run SCENARIO.yaml [--out DIR] [--quiet] [--duration S] [--figures] [--view]
+//         [--checkpoint-at K --checkpoint FILE] [--resume FILE] [INERTIA FLAGS]
+//   fulcrum view RUN [--out FILE.html] [--fps N] [--signals LIST] [--viewer-dir DIR] [--quiet]
+//   fulcrum sweep SWEEP.yaml --out DIR [--jobs N] [--resume] [--logs] [--yes] [--quiet]
+//   fulcrum replay LOG.flog [INERTIA FLAGS]
+//   fulcrum log-csv LOG.flog [--signals t,q.knee,...] [--output FILE] [--every K] [--list]
+//   fulcrum bode --controller 1dof|2dof --ke K [--freqs F1,F2,...] [--servo-time-constant T]
+//         [--C C] [--CA CA] [--CB CB] [--output FILE.csv] [--plot FILE.svg] [--measure [--armature J]]
+//   fulcrum --help | --version            (also: fulcrum COMMAND --help)
+//   INERTIA FLAGS = [--strict-inertia] [--balance-inertia] [--weld-massless] [--massless-armature A]
 //
 // Every failure prints one line "fulcrum: error: ..." on stderr and exits with
 // 1 (bad file or input) or 2 (bad command line). See docs/cli.md.
