@@ -13,6 +13,8 @@ fulcrum_add_library(engine engine
     src/centroidal.cpp
     src/robot_io.cpp
     src/check.cpp
+    src/inputs.cpp
+    src/numbers.cpp
   PUBLIC Eigen3::Eigen)
 target_include_directories(fulcrum_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
 # Reproducible floating point for the engine and for every consumer of its

@@ -21,6 +21,9 @@ PACKAGES=(
   # Peer engines for bench/peers (docs/peers.md); each is optional at configure time.
   libdart-dev libdart-utils-urdf-dev libbullet-dev libbullet-extras-dev
   libsimbody-dev liborocos-kdl-dev libkdl-parser-dev libode-dev
+  # The locale tests (tests/locale_test.cpp, c_api.locale, python.locale) need
+  # a comma-decimal locale; `locales` has the sources localedef compiles below.
+  locales
   # fulcrum view (docs/viewer.md): its browser tests drive Debian's chromium.
   # Node 20 and npm are used when present; else Debian's nodejs and npm.
   chromium
@@ -42,6 +45,16 @@ if [ "${#missing[@]}" -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -y -q
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# de_DE.UTF-8 for the locale tests (numbers must not depend on the process
+# locale). Generated once; under CI=true the tests fail if it is missing.
+if ! locale -a 2>/dev/null | grep -qix 'de_DE\.utf-\?8'; then
+  echo "fulcrum: generating the de_DE.UTF-8 locale for the locale tests (localedef)"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  $SUDO localedef -i de_DE -f UTF-8 de_DE.UTF-8 ||
+    echo "fulcrum: warning: could not generate de_DE.UTF-8: the locale tests skip (fail under CI=true)" >&2
 fi
 
 # The viewer's JavaScript libraries (three.js, uPlot; puppeteer-core for the

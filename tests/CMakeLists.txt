@@ -152,3 +152,6 @@ endif()
 fulcrum_add_test(test_sweep sweep_test.cpp PREFIX "sweep.")
 add_dependencies(test_sweep fulcrum)
 target_compile_definitions(test_sweep PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# Numbers do not depend on the process locale (de_DE.UTF-8 from scripts/setup.sh).
+fulcrum_add_test(test_locale locale_test.cpp LIBS fulcrum::control nlohmann_json::nlohmann_json)

@@ -231,7 +231,11 @@ TEST(CliInfo, SharedRobotsMatchTheirReadme) {
   };
   for (const Row& row : rows) {
     const std::string path = sharedRobots() + "/" + row.file;
-    if (!std::filesystem::exists(path)) continue;
+    // ../shared is there (else skipped above): each robot of its README must be too.
+    if (!std::filesystem::exists(path)) {
+      ADD_FAILURE() << path << " is missing from " << sharedRobots();
+      continue;
+    }
     SCOPED_TRACE(path);
     const CliRun r = runCli({"info", path, "--json"});
     ASSERT_TRUE(r.exited);

@@ -175,7 +175,6 @@ int BodeCommand::run() const {
     std::string line, out;
     std::getline(in, line);
     out = line + ",measured_g1_mag,measured_g1_phase_deg,measured_g2_over_ke_mag,measured_g2_phase_deg\n";
-    char buf[160];
     for (double x : f) {
       std::getline(in, line);
       control::MeasuredTorqueResponse m;
@@ -184,9 +183,10 @@ int BodeCommand::run() const {
       } catch (const std::exception& e) {
         throw InputError(std::string("--measure at ") + fmt(x) + " Hz: " + e.what());
       }
-      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g\n", std::abs(m.g1), std::arg(m.g1) * 180.0 / M_PI,
-                    std::abs(m.g2) / ke_, std::arg(m.g2) * 180.0 / M_PI);
-      out += line + buf;
+      out += line;
+      for (double v : {std::abs(m.g1), std::arg(m.g1) * 180.0 / M_PI, std::abs(m.g2) / ke_, std::arg(m.g2) * 180.0 / M_PI})
+        out += "," + formatGeneral(v, 17);
+      out += "\n";
     }
     csv = out;
   }

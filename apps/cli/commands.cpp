@@ -29,9 +29,7 @@ ojson vec3(const Vec3& x) { return ojson::array({x.x(), x.y(), x.z()}); }
 
 std::string g6(double x) {
   if (!std::isfinite(x)) return x > 0 ? "inf" : (x < 0 ? "-inf" : "nan");
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
+  return formatGeneral(x, 6);
 }
 
 std::string g6(const Vec3& x) {

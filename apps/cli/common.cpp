@@ -35,15 +35,16 @@ std::string dataPath(const std::string& relative) { return dataDir() + "/" + rel
 std::string fmt(double x) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[40];
   // The shortest %g text that reads back exactly, without an exponent for
-  // numbers below 1e6 ("400", not "4e+02").
+  // numbers below 1e6 ("400", not "4e+02"); locale-independent (to_chars/from_chars).
   const int digits = std::fabs(x) >= 1.0 && std::fabs(x) < 1e6 ? static_cast<int>(std::floor(std::log10(std::fabs(x)))) + 1 : 1;
+  std::string s;
   for (int prec = digits; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (std::strtod(buf, nullptr) == x) break;
+    s = formatGeneral(x, prec);
+    double back = 0.0;
+    if (parseNumber(s, back) == NumberStatus::Ok && back == x) break;
   }
-  return buf;
+  return s;
 }
 
 std::string readFile(const std::string& path, const std::string& what) {
@@ -97,9 +98,8 @@ void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o) {
   cmd->add_option("--massless-armature", o.massless_armature, "Give joints that move no inertia this armature [kg m^2]")
       ->check(CLI::Validator(
           [](std::string& text) {
-            char* end = nullptr;
-            const double x = std::strtod(text.c_str(), &end);
-            if (end == text.c_str() || *end != '\0' || !std::isfinite(x) || x < 0.0)
+            double x = 0.0;
+            if (parseNumber(text, x) != NumberStatus::Ok || !std::isfinite(x) || x < 0.0)
               return "expected a finite number >= 0, got '" + text + "'";
             return std::string();
           },

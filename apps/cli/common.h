@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fulcrum/engine/model.h"
+#include "fulcrum/engine/numbers.h"
 
 namespace fulcrum::cli {
 

@@ -93,8 +93,7 @@ int RunCommand::run() const {
       std::cout << "scenario " << spec.name << ": " << (res.fell ? "FELL" : "did not fall");
       if (res.fell) std::cout << " (" << res.fell_reason << " at t = " << fmt(res.fell_time_s) << " s)";
       std::cout << "\n";
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.3f", res.wall_time_s);
+      const std::string buf = formatFixed(res.wall_time_s, 3);
       const long done = res.last_step - res.first_step + 1;
       std::cout << "steps " << done << " (" << res.first_step << " to " << res.last_step << "), t = " << fmt(res.duration_s)
                 << " s, wall time " << buf << " s\n";

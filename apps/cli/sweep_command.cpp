@@ -13,6 +13,7 @@
 #include <iterator>
 
 #include "common.h"
+#include "fulcrum/engine/inputs.h"
 #include "fulcrum/scenario/sweep.h"
 
 namespace fulcrum::cli {
@@ -99,7 +100,8 @@ SweepCommand::SweepCommand(CLI::App& app) {
                                      "write DIR/results.csv.");
   cmd_->add_option("sweep", sweep_, "Sweep file (YAML)")->required();
   cmd_->add_option("-o,--out", out_, "Output folder (results.csv, logs/)")->required();
-  cmd_->add_option("-j,--jobs", jobs_, "Threads (default 0: all cores)");
+  cmd_->add_option("-j,--jobs", jobs_, "Threads (default 0: all cores; at most " + std::to_string(kMaxThreads) + ")")
+      ->check(CLI::Range(0L, kMaxThreads));
   cmd_->add_flag("--resume", resume_, "Continue an interrupted sweep (DIR/results.csv.partial): skip the rows it has");
   cmd_->add_flag("--logs", logs_, "Write each variant's log to DIR/logs/variant_NNNNNN.flog (fulcrum replay)");
   cmd_->add_flag("--yes", yes_, "Run even when the sweep has more variants than its max_variants");

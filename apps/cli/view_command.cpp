@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <locale>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -17,6 +18,7 @@
 
 #include "fulcrum/engine/centroidal.h"
 #include "fulcrum/engine/kinematics.h"
+#include "fulcrum/engine/numbers.h"
 #include "fulcrum/io/log.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "fulcrum/scenario/scenario.h"
@@ -160,6 +162,7 @@ Mesh readStl(const std::string& bytes, const Vec3& scale) {
   }
   if (bytes.compare(0, 5, "solid") != 0) throw std::runtime_error("neither a binary STL (size does not match its triangle count) nor an ASCII STL");
   std::istringstream in(bytes);
+  in.imbue(std::locale::classic());  // numbers in the "C" syntax whatever the global locale
   for (std::string word; in >> word;) {
     if (word != "vertex") continue;
     double x, y, z;
@@ -179,6 +182,7 @@ Mesh readObj(const std::string& bytes, const Vec3& scale) {
   for (std::string line; std::getline(in, line);) {
     ++lineno;
     std::istringstream ls(line);
+    ls.imbue(std::locale::classic());
     std::string tag;
     ls >> tag;
     if (tag == "v") {
@@ -277,9 +281,8 @@ Table readCsv(const std::string& path) {
     std::size_t c = 0;
     for (std::string cell; std::getline(rs, cell, ','); ++c) {
       if (c >= t.names.size()) throw InputError(path + ": line " + std::to_string(row) + ": more cells than columns");
-      char* end = nullptr;
-      const double x = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str()) throw InputError(path + ": line " + std::to_string(row) + ": column '" + t.names[c] + "': not a number: '" + cell + "'");
+      double x = 0.0;
+      if (parseNumber(cell, x) != NumberStatus::Ok) throw InputError(path + ": line " + std::to_string(row) + ": column '" + t.names[c] + "': not a number: '" + cell + "'");
       t.cols[c].push_back(x);
     }
     if (c != t.names.size()) throw InputError(path + ": line " + std::to_string(row) + ": " + std::to_string(c) + " cells, expected " + std::to_string(t.names.size()));

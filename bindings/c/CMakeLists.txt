@@ -19,6 +19,9 @@ if(FULCRUM_BUILD_TESTS)
     FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FULCRUM_C_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data/c"
     FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}" FULCRUM_EXPECTED_VERSION="${PROJECT_VERSION}")
   add_test(NAME c_api.c COMMAND fulcrum_c_api_test)
+  # Under a comma-decimal locale (77: de_DE.UTF-8 missing, a failure under CI=true).
+  add_test(NAME c_api.locale COMMAND fulcrum_c_api_test --locale)
+  set_tests_properties(c_api.locale PROPERTIES SKIP_RETURN_CODE 77)
   # The state hash against `fulcrum run --duration` itself: the CLI writes
   # summary.json, the C test steps the same scenario as many steps and
   # compares (the fixture's push at 0.5 s lies inside the 0.6 s).
@@ -45,6 +48,8 @@ if(FULCRUM_BUILD_TESTS)
     FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FULCRUM_C_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data/c"
     FULCRUM_SHARED_ROBOTS="${FULCRUM_SHARED_ROBOTS}")
   add_test(NAME c_api.parity COMMAND fulcrum_c_api_parity_test ${CMAKE_CURRENT_BINARY_DIR}/parity_out)
+  add_test(NAME c_api.parity_g1 COMMAND fulcrum_c_api_parity_test --g1)
+  set_tests_properties(c_api.parity_g1 PROPERTIES SKIP_RETURN_CODE 77)
 
   # The example of docs/embedding.md, built as C99 and run.
   add_executable(fulcrum_c_embed_example ${PROJECT_SOURCE_DIR}/docs/examples/embed.c)

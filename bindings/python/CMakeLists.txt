@@ -44,6 +44,7 @@ if(FULCRUM_BUILD_TESTS)
     PYTHONPATH=${PROJECT_BINARY_DIR}/python
     FULCRUM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     FULCRUM_CLI=$<TARGET_FILE:fulcrum>
+    FULCRUM_C_LIBRARY=$<TARGET_FILE:fulcrum_c>
     FULCRUM_SHARED_ROBOTS=${FULCRUM_SHARED_ROBOTS}
     PYTHONDONTWRITEBYTECODE=1
     MPLBACKEND=Agg)
@@ -53,7 +54,11 @@ if(FULCRUM_BUILD_TESTS)
     add_test(NAME python.${_name}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_t}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(python.${_name} PROPERTIES ENVIRONMENT "${_py_env}" LABELS python)
+    # A file whose tests pass but for skips is reported by ctest as skipped, not
+    # passed (pytest's last line "N passed, M skipped in ..."; with a failure or
+    # an error that line starts "K failed" or ends "K error", and does not match).
+    set_tests_properties(python.${_name} PROPERTIES ENVIRONMENT "${_py_env}" LABELS python
+                         SKIP_REGULAR_EXPRESSION "(^|\n)([0-9]+ passed, )?[0-9]+ skipped(, [0-9]+ (deselected|warnings?))* in [0-9.]+s")
   endforeach()
   # The worked example of docs/embedding.md.
   add_test(NAME python.example_embed

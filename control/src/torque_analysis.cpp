@@ -1,5 +1,7 @@
 #include "fulcrum/control/torque_analysis.h"
 
+#include "fulcrum/engine/numbers.h"
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -64,12 +66,12 @@ std::vector<double> logSpace(double f0, double f1, int n) {
 
 std::string bodeCsv(TorqueController kind, const TorqueLoopGains& gains, double ke, const std::vector<double>& freqs) {
   std::string out = "frequency_hz,g1_mag,g1_phase_deg,g2_over_ke_mag,g2_phase_deg\n";
-  char line[256];
   for (double f : freqs) {
     const TorqueResponse r = torqueResponse(kind, gains, ke, f);
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g\n", f, std::abs(r.g1),
-                  std::arg(r.g1) * 180.0 / M_PI, std::abs(r.g2) / ke, std::arg(r.g2) * 180.0 / M_PI);
-    out += line;
+    out += formatGeneral(f, 17);
+    for (double v : {std::abs(r.g1), std::arg(r.g1) * 180.0 / M_PI, std::abs(r.g2) / ke, std::arg(r.g2) * 180.0 / M_PI})
+      out += "," + formatGeneral(v, 17);
+    out += "\n";
   }
   return out;
 }

@@ -1,8 +1,12 @@
 #include "fulcrum/control/transfer_function.h"
 
+#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+
+#include "fulcrum/engine/numbers.h"
 
 namespace fulcrum::control {
 
@@ -31,14 +35,14 @@ std::vector<double> parseNumberList(const std::string& s, const std::string& wha
   std::stringstream ss(s);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    size_t used = 0;
+    // Leading blanks are allowed ("1, 2"), as std::stod allowed them; the number itself is read
+    // locale-independently (fulcrum::parseNumber).
+    const std::size_t start = item.find_first_not_of(" \t\n\r\f\v");
     double x = 0.0;
-    try {
-      x = std::stod(item, &used);
-    } catch (const std::exception&) {
+    const NumberStatus st = start == std::string::npos ? NumberStatus::NotANumber : parseNumber(std::string_view(item).substr(start), x);
+    if (st == NumberStatus::NotANumber && (start == std::string::npos || !std::isdigit(static_cast<unsigned char>(item[start]))))
       throw std::invalid_argument(what + ": '" + item + "' is not a number");
-    }
-    if (used != item.size() || !std::isfinite(x)) throw std::invalid_argument(what + ": '" + item + "' is not a finite number");
+    if (st != NumberStatus::Ok || !std::isfinite(x)) throw std::invalid_argument(what + ": '" + item + "' is not a finite number");
     out.push_back(x);
   }
   if (out.empty()) throw std::invalid_argument(what + ": no coefficients");

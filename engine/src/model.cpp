@@ -1,7 +1,7 @@
 #include "fulcrum/engine/model.h"
+#include "fulcrum/engine/numbers.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <Eigen/Eigenvalues>
 
@@ -18,12 +18,7 @@ const char* jointTypeName(JointType t) {
   return "unknown";
 }
 
-std::string formatNumber(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+std::string formatNumber(double x) { return formatGeneral(x, 17); }
 
 namespace {
 

@@ -97,10 +97,8 @@ double angle(const Ctx& c, const YAML::Node& n, const std::string& key) {
     while (!s.empty() && s.back() == ' ') s.pop_back();
     scale = kDeg;
   }
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(x))
+  double x = 0.0;
+  if (parseNumber(s, x) != NumberStatus::Ok || !std::isfinite(x))
     c.fail(key, "expected an angle (radians, or '<number> deg'), got '" + n.Scalar() + "'", n);
   if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + sim::shortest(x) + " (magnitude above 1e9)", n);
   return x * scale;

@@ -13,11 +13,14 @@
 #include <mutex>
 #include <random>
 #include <set>
+#include <system_error>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "fulcrum/engine/inputs.h"
+#include "fulcrum/engine/numbers.h"
 #include "fulcrum/io/log.h"
 #include "yaml_check.h"
 
@@ -53,9 +56,9 @@ std::string yamlText(const YAML::Node& n, bool& scalar) {
 
 // A number rounded to 12 significant digits (0.1 x 3 is 0.3, not 0.30000000000000004).
 std::string rounded(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.12g", x);
-  return sim::shortest(std::strtod(buf, nullptr));
+  double r = x;
+  parseNumber(formatGeneral(x, 12), r);
+  return sim::shortest(r);
 }
 
 // The seeded draws (docs/sweeps.md, "Random draws"): std::mt19937_64, whose
@@ -506,6 +509,7 @@ std::string variantLogPath(const std::string& log_dir, std::size_t i) {
 
 std::vector<SweepRow> runVariants(const SweepSpec& sp, const std::vector<std::size_t>& indices, unsigned jobs,
                                   const std::function<void(const SweepRow&)>& done, const std::string& log_dir) {
+  if (const std::string e = checkThreadCount("jobs", static_cast<long>(jobs)); !e.empty()) throw std::invalid_argument(e);
   const std::size_t n = indices.size();
   std::vector<SweepRow> rows(n);
   if (n == 0) return rows;
@@ -530,8 +534,17 @@ std::vector<SweepRow> runVariants(const SweepSpec& sp, const std::vector<std::si
       cv.notify_all();
     }
   };
+  // A thread the system refuses (std::system_error) only narrows the pool; with
+  // none started the variants run on this thread after the loop below is skipped.
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < jobs; ++t) pool.emplace_back(work);
+  for (unsigned t = 0; t < jobs; ++t) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
+  if (pool.empty()) work();
   std::exception_ptr failure;
   try {
     // Hand the rows on in order, each as soon as it and all before it are in.
@@ -564,9 +577,7 @@ std::string csvLine(const SweepRow& r) {
   std::string s = std::to_string(r.index);
   for (const std::string& v : r.values) s += "," + csvField(v);
   for (const std::string& m : r.metrics) s += "," + csvField(m);
-  char wall[32];
-  std::snprintf(wall, sizeof wall, "%.6f", r.wall_time_s);
-  return s + "," + r.state_hash + "," + csvField(r.error) + "," + wall + "\n";
+  return s + "," + r.state_hash + "," + csvField(r.error) + "," + formatFixed(r.wall_time_s, 6) + "\n";
 }
 
 }  // namespace fulcrum::scenario

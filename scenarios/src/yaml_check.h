@@ -12,6 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "fulcrum/engine/numbers.h"
 #include "fulcrum/io/log.h"
 #include "fulcrum/scenario/scenario.h"
 
@@ -68,11 +69,8 @@ inline void checkKeys(const Ctx& c, const YAML::Node& n, const std::string& key,
 inline double toDouble(const Ctx& c, const YAML::Node& n, const std::string& key) {
   if (!n.IsScalar()) c.fail(key, "expected a number, got " + kindName(n), n);
   const std::string s = n.Scalar();
-  errno = 0;
-  char* end = nullptr;
-  const double x = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(x))
-    c.fail(key, "expected a finite number, got '" + s + "'", n);
+  double x = 0.0;
+  if (parseNumber(s, x) != NumberStatus::Ok || !std::isfinite(x)) c.fail(key, "expected a finite number, got '" + s + "'", n);
   if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + sim::shortest(x) + " (magnitude above 1e9)", n);
   return x;
 }

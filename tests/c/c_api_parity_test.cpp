@@ -1,7 +1,8 @@
 // The C API against the C++ API it wraps:
 //   - fulcrum_aba / rnea / crba / centroidal give the same bits as
 //     fulcrum::aba / rnea / crba / computeCentroidalMomentum (the paper's
-//     pendulum, and the shared G1 when present);
+//     pendulum; the shared G1 with --g1, ctest c_api.parity_g1, skipped
+//     when ../shared is absent);
 //   - after N steps, fulcrum_sim_state_hash is the state_hash of the summary
 //     that scenario::runScenario (what `fulcrum run --duration` runs) writes
 //     for the same scenario and duration, and the C++ Runner's hash;
@@ -10,6 +11,7 @@
 // Usage: fulcrum_c_api_parity_test OUT_DIR. Returns non-zero on failure.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -187,17 +189,42 @@ void checkNoAllocationWhenStepping(const std::string& path) {
   Allocations c3;
   CHECK(fulcrum_sim_set_full_state(s, state.data(), state.size()) == 0);
   const long set_allocs = c3.stop();
-  std::printf("allocations: get_full_state %ld, set_full_state %ld\n", get_allocs, set_allocs);
+  char hash[FULCRUM_HASH_SIZE];
+  Allocations c4;
+  for (int k = 0; k < 100; ++k) CHECK(fulcrum_sim_state_hash(s, hash, sizeof hash) == 0);
+  const long hash_allocs = c4.stop();
+  std::printf("allocations: get_full_state %ld, set_full_state %ld, 100 state hashes %ld\n", get_allocs, set_allocs,
+              hash_allocs);
   CHECK(get_allocs == 0);
   CHECK(set_allocs == 0);  // World::setState reads into a preallocated state
+  CHECK(hash_allocs == 0);  // the hash text is written in place
+  CHECK(std::string(hash) == cHash(s));  // the text itself is checked against the C++ hex64 in checkHash
   fulcrum_sim_free(s);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--g1") {
+    // The shared G1 (../shared/robots): its own ctest (c_api.parity_g1), 77 =
+    // skipped when the robots are absent, a failure under CI=true.
+    const std::string g1 = std::string(FULCRUM_SHARED_ROBOTS) + "/g1/g1_29dof_rev_1_0.urdf";
+    if (!std::filesystem::exists(g1)) {
+      const char* ci = std::getenv("CI");
+      std::fprintf(stderr, "%s absent: the G1 checks are skipped\n", g1.c_str());
+      return ci && std::string(ci) == "true" ? 1 : 77;
+    }
+    try {
+      checkAlgorithms("g1 floating", g1, true, 50);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "exception: %s\n", e.what());
+      return 1;
+    }
+    std::printf("%d checks, %d failed\n", g_checks, g_failures);
+    return g_failures == 0 && g_checks > 0 ? 0 : 1;
+  }
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s OUT_DIR\n", argv[0]);
+    std::fprintf(stderr, "usage: %s OUT_DIR | --g1\n", argv[0]);
     return 2;
   }
   const std::string out = argv[1];
@@ -207,9 +234,6 @@ int main(int argc, char** argv) {
     const std::string pendulum = src + "/robots/models/paper_pendulum.urdf";
     checkAlgorithms("pendulum fixed", pendulum, false, 20);
     checkAlgorithms("pendulum floating", pendulum, true, 20);
-    const std::string g1 = std::string(FULCRUM_SHARED_ROBOTS) + "/g1/g1_29dof_rev_1_0.urdf";
-    if (std::filesystem::exists(g1)) checkAlgorithms("g1 floating", g1, true, 50);
-    else std::printf("note: %s absent, the G1 checks are skipped\n", g1.c_str());
 
     checkHash(src + "/scenarios/pendulum_free_fall_2dof.yaml", 0.3, out);
     checkHash(data + "/pendulum_hold.yaml", 0.6, out);  // through the push at 0.5 s

@@ -13,6 +13,7 @@
  * Returns non-zero when any check fails. */
 #include <fulcrum/fulcrum.h>
 
+#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -59,6 +60,8 @@ static const char* const kFreeFall = FULCRUM_SOURCE_DIR "/scenarios/pendulum_fre
 static const char* const kHold = FULCRUM_C_TEST_DATA "/pendulum_hold.yaml";
 static const char* const kDiverge = FULCRUM_C_TEST_DATA "/diverge.yaml";
 static const char* const kBadKey = FULCRUM_C_TEST_DATA "/bad_key.yaml";
+static const char* const kSlab = FULCRUM_SOURCE_DIR "/tests/data/bindings/slab_incline.yaml";
+static const double kPi = 3.14159265358979323846;
 
 /* Deterministic pseudo-random numbers in [-1, 1] (xorshift64). */
 static unsigned long long g_rng = 0x2545F4914F6CDD1DULL;
@@ -833,10 +836,79 @@ static int compareWithCli(const char* summary_path, const char* scenario, long s
   return g_failures == 0 ? 0 : 1;
 }
 
+/* The one table of contact status names (shared with Python, the CLI, the logs). */
+static void testContactStatusNames(void) {
+  CHECK(strcmp(fulcrum_contact_status_name(FULCRUM_CONTACT_LIFTED), "lifted") == 0);
+  CHECK(strcmp(fulcrum_contact_status_name(FULCRUM_CONTACT_TOUCHING), "touching") == 0);
+  CHECK(strcmp(fulcrum_contact_status_name(FULCRUM_CONTACT_SLIDING), "sliding") == 0);
+  CHECK(strcmp(fulcrum_contact_status_name(FULCRUM_CONTACT_PARTIAL), "partial") == 0);
+  CHECK(strcmp(fulcrum_contact_status_name(4), "unknown") == 0);
+  CHECK(strcmp(fulcrum_contact_status_name(-1), "unknown") == 0);
+}
+
+/* A slab sliding down a 30 deg incline (friction 0.3) on its four corners:
+ * status SLIDING with 4 points in contact, moving down the slope. */
+static void testSlidingSole(void) {
+  char err[512];
+  fulcrum_sim* s = fulcrum_sim_load(kSlab, err, sizeof err);
+  CHECK(s != NULL);
+  if (!s) return;
+  const long n = fulcrum_sim_planned_steps(s);
+  CHECK(n == 2000);
+  CHECK(fulcrum_sim_step(s, n) == 0);
+  int status = -1, npts = -1;
+  double fn = 0.0, q[7], v[6];
+  CHECK(fulcrum_sim_sole_wrench(s, 0, NULL, NULL, &fn, &status, &npts) == 0);
+  CHECK(status == FULCRUM_CONTACT_SLIDING);
+  CHECK(npts == 4);
+  CHECK(strcmp(fulcrum_contact_status_name(status), "sliding") == 0);
+  /* The normal force carries the slab: m g cos 30 deg = 2 * 9.81 * 0.866 = 16.99 N (within 5 %). */
+  CHECK_NEAR(fn, 2.0 * 9.81 * cos(kPi / 6.0), 0.05 * 17.0);
+  CHECK(fulcrum_sim_get_state(s, q, v) == 0);
+  /* Down the slope: the ground's +x is (cos 30, 0, -sin 30) in the world. */
+  CHECK(q[0] * cos(kPi / 6.0) - q[2] * sin(kPi / 6.0) > 0.01);
+  fulcrum_sim_free(s);
+}
+
+/* The C API in a host that switched to a comma-decimal locale
+ * (setlocale(LC_ALL, "de_DE.UTF-8")): the scenario loads and runs to the same
+ * state hash as under "C". Returns 77 (ctest: skipped) when the locale is not
+ * installed, unless CI=true (then it is a failure). */
+static int testLocale(void) {
+  char h_c[FULCRUM_HASH_SIZE], h_de[FULCRUM_HASH_SIZE], err[512], buf[16];
+  fulcrum_sim* s = fulcrum_sim_load(kHold, err, sizeof err);
+  CHECK(s != NULL);
+  if (!s) return 1;
+  CHECK(fulcrum_sim_step(s, 400) == 0);
+  CHECK(fulcrum_sim_state_hash(s, h_c, sizeof h_c) == 0);
+  fulcrum_sim_free(s);
+  if (!setlocale(LC_ALL, "de_DE.UTF-8")) {
+    const char* ci = getenv("CI");
+    fprintf(stderr, "de_DE.UTF-8 is not installed (scripts/setup.sh generates it)\n");
+    return ci && strcmp(ci, "true") == 0 ? 1 : 77;
+  }
+  snprintf(buf, sizeof buf, "%.1f", 0.5);
+  CHECK(strcmp(buf, "0,5") == 0); /* the locale really has a decimal comma */
+  s = fulcrum_sim_load(kHold, err, sizeof err);
+  if (!s) fprintf(stderr, "under de_DE.UTF-8: %s\n", err);
+  CHECK(s != NULL);
+  if (s) {
+    CHECK(fulcrum_sim_step(s, 400) == 0);
+    CHECK(fulcrum_sim_state_hash(s, h_de, sizeof h_de) == 0);
+    CHECK(strcmp(h_c, h_de) == 0);
+    CHECK(fabs(fulcrum_sim_dt(s) - 0.00025) == 0.0);
+    fulcrum_sim_free(s);
+  }
+  setlocale(LC_ALL, "C");
+  printf("%d checks, %d failed\n", g_checks, g_failures);
+  return g_failures == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   if (argc == 5 && strcmp(argv[1], "--cli-summary") == 0) return compareWithCli(argv[2], argv[3], atol(argv[4]));
+  if (argc == 2 && strcmp(argv[1], "--locale") == 0) return testLocale();
   if (argc != 1) {
-    fprintf(stderr, "usage: %s [--cli-summary SUMMARY.json SCENARIO.yaml STEPS]\n", argv[0]);
+    fprintf(stderr, "usage: %s [--cli-summary SUMMARY.json SCENARIO.yaml STEPS | --locale]\n", argv[0]);
     return 2;
   }
   testVersionAndErrors();
@@ -849,6 +921,8 @@ int main(int argc, char** argv) {
   testExternalController();
   testDivergence();
   testSimNullHandles();
+  testContactStatusNames();
+  testSlidingSole();
   printf("%d checks, %d failed\n", g_checks, g_failures);
   return g_failures == 0 ? 0 : 1;
 }

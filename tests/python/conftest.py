@@ -17,6 +17,24 @@ PENDULUM = SOURCE_DIR / "robots" / "models" / "paper_pendulum.urdf"
 DATA = SOURCE_DIR / "tests" / "data" / "python"
 
 
+IN_CI = os.environ.get("CI") == "true"
+
+
+def skip_or_fail(reason):
+    """Skips the test, or fails it under CI=true: in CI a missing dependency is an error, not a skip."""
+    if IN_CI:
+        pytest.fail(f"{reason} (CI=true: a missing dependency is a failure, not a skip)", pytrace=False)
+    pytest.skip(reason)
+
+
+def import_or_skip(module, reason):
+    """pytest.importorskip, but a failure under CI=true."""
+    try:
+        return __import__(module)
+    except ImportError:
+        skip_or_fail(reason)
+
+
 def random_state(model, rng):
     """A random configuration (unit base quaternion), velocity and torque."""
     q = rng.uniform(-1.0, 1.0, model.nq)
@@ -39,5 +57,5 @@ def humanoid():
 def cli():
     path = os.environ.get("FULCRUM_CLI")
     if not path or not os.path.exists(path):
-        pytest.skip("FULCRUM_CLI is not set to the fulcrum executable")
+        skip_or_fail("FULCRUM_CLI is not set to the fulcrum executable")
     return path

@@ -13,7 +13,7 @@ import time
 import pytest
 
 import fulcrum
-from conftest import SOURCE_DIR
+from conftest import SOURCE_DIR, import_or_skip, skip_or_fail
 
 GRID = SOURCE_DIR / "tests" / "data" / "sweeps" / "pendulum_grid.yaml"
 
@@ -64,7 +64,7 @@ def test_python_file_equals_cli_file(tmp_path, local_rows):
     fulcrum.sweep(str(GRID), out_dir=tmp_path / "py")
     cli = os.environ.get("FULCRUM_CLI")
     if not cli:
-        pytest.skip("FULCRUM_CLI is not set (run through ctest)")
+        skip_or_fail("FULCRUM_CLI is not set (run through ctest)")
     subprocess.run([cli, "sweep", str(GRID), "--out", str(tmp_path / "cli"), "--quiet"], check=True)
     py = csv_without_wall(tmp_path / "py" / "results.csv")
     assert py == csv_without_wall(tmp_path / "cli" / "results.csv")
@@ -93,8 +93,8 @@ def test_plot_sweep_figures(tmp_path):
 
 @pytest.fixture(scope="module")
 def client():
-    # Only the Dask tests skip without dask.distributed; the ones above run.
-    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (Debian: python3-distributed)")
+    # Only the Dask tests skip without dask.distributed (a failure under CI=true); the ones above run.
+    distributed = import_or_skip("distributed", "dask.distributed is not installed (Debian: python3-distributed)")
     cluster = distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1, host="127.0.0.1",
                                        dashboard_address=None)
     c = distributed.Client(cluster)

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -21,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "fulcrum/engine/engine.h"
+#include "fulcrum/engine/inputs.h"
 #include "fulcrum/io/log.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "fulcrum/scenario/scenario.h"
@@ -110,25 +112,11 @@ void put(double* out, const Eigen::MatrixBase<D>& x) {
   for (Eigen::Index k = 0; k < x.size(); ++k) out[k] = x[k];
 }
 
-bool finite(const double* x, int n) {
-  for (int k = 0; k < n; ++k)
-    if (!std::isfinite(x[k])) return false;
-  return true;
-}
-
-int firstNonFinite(const double* x, int n) {
-  for (int k = 0; k < n; ++k)
-    if (!std::isfinite(x[k])) return k;
-  return -1;
-}
-
-// Checks an input array: not NULL, finite.
+// Checks an input array: not NULL, finite (the shared fulcrum::checkFinite).
 int checkArray(const char* where, const char* name, const double* x, int n) {
   if (!x && n > 0) return fail(where, std::string(name) + " is NULL");
-  if (!finite(x, n)) {
-    const int k = firstNonFinite(x, n);
-    return fail(where, std::string(name) + "[" + std::to_string(k) + "] is not finite (" + fulcrum::formatNumber(x[k]) + ")");
-  }
+  const std::string e = fulcrum::checkFinite(name, x, n);
+  if (!e.empty()) return fail(where, e);
   return FULCRUM_OK;
 }
 
@@ -140,12 +128,11 @@ int checkModelData(const char* where, const fulcrum_model* m, const fulcrum_data
   return FULCRUM_OK;
 }
 
+// A configuration: not NULL, and the check every binding shares (fulcrum::checkConfiguration).
 int checkQ(const char* where, const Model& model, const double* q) {
-  if (int r = checkArray(where, "q", q, model.nq)) return r;
-  if (model.floating) {
-    const double n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
-    if (!(n2 > 1e-20)) return fail(where, "q[3:7]: the base quaternion is zero");
-  }
+  if (!q) return fail(where, "q is NULL");
+  const std::string e = fulcrum::checkConfiguration(model, "q", q);
+  if (!e.empty()) return fail(where, e);
   return FULCRUM_OK;
 }
 
@@ -213,6 +200,12 @@ extern "C" {
 const char* fulcrum_version(void) { return FULCRUM_VERSION_STRING; }
 
 const char* fulcrum_last_error(void) { return g_error.c_str(); }
+
+const char* fulcrum_contact_status_name(int status) {
+  using fulcrum::sim::FootContact;
+  if (status < 0 || status > static_cast<int>(FootContact::Partial)) return "unknown";
+  return fulcrum::sim::footContactName(static_cast<FootContact>(status));
+}
 
 // ---- models -------------------------------------------------------------------
 
@@ -520,12 +513,12 @@ int fulcrum_sim_state_hash(const fulcrum_sim* s, char* out, size_t size) {
   return guarded(where, [&] {
     if (int r = checkSim(where, s)) return r;
     if (!out) return fail(where, "out is NULL");
-    const std::string h = fulcrum::sim::hex64(worldOf(s).stateHash());
-    if (size < h.size() + 1) {
+    if (size < FULCRUM_HASH_SIZE) {
       if (size > 0) out[0] = '\0';
-      return fail(where, "buffer of " + std::to_string(size) + " bytes, the hash needs " + std::to_string(h.size() + 1));
+      return fail(where, "buffer of " + std::to_string(size) + " bytes, the hash needs " + std::to_string(FULCRUM_HASH_SIZE));
     }
-    std::memcpy(out, h.c_str(), h.size() + 1);
+    static_assert(FULCRUM_HASH_SIZE == fulcrum::sim::kHex64Size);
+    fulcrum::sim::hex64(worldOf(s).stateHash(), out);  // in place: no allocation
     return FULCRUM_OK;
   });
 }

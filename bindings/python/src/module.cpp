@@ -10,10 +10,12 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -24,6 +26,7 @@
 #include <pybind11/stl.h>
 
 #include "fulcrum/engine/engine.h"
+#include "fulcrum/engine/inputs.h"
 #include "fulcrum/io/log.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "fulcrum/scenario/scenario.h"
@@ -84,16 +87,27 @@ void readVector(const py::handle& obj, const char* name, const char* size_name, 
   if (a.ndim() != 1 || a.shape(0) != n)
     throw py::value_error(std::string(name) + " must have shape (" + size_name + ",) = (" + std::to_string(n) + ",), got " +
                           shapeText(shape));
-  out.resize(n);
-  const double* p = a.data();
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(p[i])) throw Error(std::string(name) + "[" + std::to_string(i) + "] is not finite (" + numberText(p[i]) + ")");
-    out[i] = p[i];
-  }
+  const std::string e = fulcrum::checkFinite(name, a.data(), n);
+  if (!e.empty()) throw Error(e);
+  out = Eigen::Map<const VecX>(a.data(), n);
 }
 
-// A 2-D input (rows, cols); rows < 0: any number of rows.
-Array readMatrix(const py::handle& obj, const char* name, const char* col_name, long rows, int cols) {
+// A configuration q of m: shape, then the check every binding shares
+// (fulcrum::checkConfiguration: finite, a base quaternion that is not zero).
+void readConfiguration(const Model& m, const py::handle& obj, const char* name, VecX& out) {
+  const Array a = toArray(obj, name);
+  std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
+  if (a.ndim() != 1 || a.shape(0) != m.nq)
+    throw py::value_error(std::string(name) + " must have shape (nq,) = (" + std::to_string(m.nq) + ",), got " + shapeText(shape));
+  const std::string e = fulcrum::checkConfiguration(m, name, a.data());
+  if (!e.empty()) throw Error(e);
+  out = Eigen::Map<const VecX>(a.data(), m.nq);
+}
+
+// A 2-D input (rows, cols); rows < 0: any number of rows. With a model, each row
+// is a configuration of it (fulcrum::checkConfiguration), else finite entries.
+Array readMatrix(const py::handle& obj, const char* name, const char* col_name, long rows, int cols,
+                 const Model* configuration_of = nullptr) {
   Array a = toArray(obj, name);
   std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
   const std::string want = std::string("(") + (rows < 0 ? std::string("N") : std::to_string(rows)) + ", " + col_name + ") = (" +
@@ -102,11 +116,11 @@ Array readMatrix(const py::handle& obj, const char* name, const char* col_name, 
     throw py::value_error(std::string(name) + " must have shape " + want + ", got " + shapeText(shape));
   const double* p = a.data();
   const py::ssize_t n = a.shape(0);
-  for (py::ssize_t r = 0; r < n; ++r)
-    for (int c = 0; c < cols; ++c)
-      if (!std::isfinite(p[r * cols + c]))
-        throw Error(std::string(name) + "[" + std::to_string(r) + ", " + std::to_string(c) + "] is not finite (" +
-                    numberText(p[r * cols + c]) + ")");
+  for (py::ssize_t r = 0; r < n; ++r) {
+    const std::string e = configuration_of ? fulcrum::checkConfiguration(*configuration_of, name, p + r * cols, r)
+                                           : fulcrum::checkFinite(name, p + r * cols, cols, r);
+    if (!e.empty()) throw Error(e);
+  }
   return a;
 }
 
@@ -163,8 +177,8 @@ int jointIndex(const Model& m, const std::string& name) {
 
 py::array_t<double> abaBatch(const ModelPtr& mp, const py::object& Qo, const py::object& Vo, const py::object& To, int threads) {
   const Model& m = *mp;
-  if (threads < 0) throw py::value_error("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
-  const Array Q = readMatrix(Qo, "Q", "nq", -1, m.nq);
+  if (const std::string e = fulcrum::checkThreadCount("threads", threads); !e.empty()) throw py::value_error(e);
+  const Array Q = readMatrix(Qo, "Q", "nq", -1, m.nq, &m);
   const long n = static_cast<long>(Q.shape(0));
   const Array V = readMatrix(Vo, "V", "nv", n, m.nv);
   const Array T = readMatrix(To, "TAU", "nv", n, m.nv);
@@ -201,10 +215,24 @@ py::array_t<double> abaBatch(const ModelPtr& mp, const py::object& Qo, const py:
     if (nt == 1) {
       work(0);
     } else {
+      // A thread the system refuses to start (std::system_error) is not an
+      // error: its rows run here, after the others (same result either way).
       std::vector<std::thread> pool;
-      pool.reserve(static_cast<std::size_t>(nt - 1));
-      for (long k = 1; k < nt; ++k) pool.emplace_back(work, k);
-      work(0);
+      std::vector<long> here{0};
+      try {
+        pool.reserve(static_cast<std::size_t>(nt - 1));
+      } catch (const std::exception&) {
+      }
+      for (long k = 1; k < nt; ++k) {
+        try {
+          pool.emplace_back(work, k);
+        } catch (const std::system_error&) {
+          here.push_back(k);
+        } catch (const std::bad_alloc&) {
+          here.push_back(k);
+        }
+      }
+      for (long k : here) work(k);
       for (std::thread& t : pool) t.join();
     }
   }
@@ -225,19 +253,50 @@ std::string stepRunner(sc::Runner& r) {
   return e.empty() ? std::string("the simulation diverged") : e;
 }
 
+// One scenario Runner behind a per-simulation mutex: every method that reads or
+// writes the world takes it (Simulation::Lock), so two Python threads sharing a
+// simulation are serialised; step() releases the GIL while it holds the mutex.
+// The GIL is never held while waiting for the mutex (Lock releases it first),
+// so a thread stepping (mutex held, GIL released) and a thread waiting for the
+// mutex cannot deadlock.
 class Simulation {
  public:
   Simulation(const std::string& path, std::optional<double> duration) {
     sc::ScenarioSpec spec = sc::loadScenario(path);
     if (duration) sc::setDuration(spec, *duration);
-    runner_ = std::make_unique<sc::Runner>(spec);
+    runner_ = std::make_shared<sc::Runner>(spec);
+    // The world's own model, shared with the runner: the same Model for every
+    // access (Data(s.model) pairs with s.model), and it keeps the runner alive
+    // when it outlives the simulation. Python sees only read-only properties.
+    model_ = ModelPtr(runner_, const_cast<Model*>(&runner_->world().model()));
   }
 
+  // The mutex, taken with the GIL released while waiting; held until the end of the scope.
+  class Lock {
+   public:
+    explicit Lock(const Simulation& s) : lock_(s.mutex_, std::try_to_lock) {
+      if (!lock_.owns_lock()) {
+        py::gil_scoped_release release;
+        lock_.lock();
+      }
+    }
+
+   private:
+    std::unique_lock<std::mutex> lock_;
+  };
+
+  // Callers hold a Lock.
   sim::World& world() { return runner_->world(); }
   const sc::Runner& runner() const { return *runner_; }
+  // The one Python object of the model (made on first access).
+  py::object modelObject() {
+    if (!model_object_) model_object_ = py::cast(model_);
+    return model_object_;
+  }
 
   void step(long n) {
     if (n < 0) throw py::value_error("n must be >= 0, got " + std::to_string(n));
+    Lock lock(*this);
     std::string err;
     {
       py::gil_scoped_release release;
@@ -245,17 +304,28 @@ class Simulation {
     }
     if (!err.empty()) throw Error(oneLine(err));
   }
-  void step1() { runner_->step1(); }
+  void step1() {
+    Lock lock(*this);
+    runner_->step1();
+  }
   void step2() {
+    Lock lock(*this);
     if (runner_->step2() != sim::StepStatus::Ok) {
       const std::string& e = world().lastError();
       throw Error(oneLine(e.empty() ? std::string("the simulation diverged") : e));
     }
   }
 
-  bool externalControl() const { return runner_->externalControl(); }
-  void setExternalControl(bool on) { runner_->setExternalControl(on); }
+  bool externalControl() {
+    Lock lock(*this);
+    return runner_->externalControl();
+  }
+  void setExternalControl(bool on) {
+    Lock lock(*this);
+    runner_->setExternalControl(on);
+  }
 
+  // Callers hold a Lock.
   int actuatorIndex(const py::object& which) {
     const auto& acts = world().actuators();
     const int na = static_cast<int>(acts.size());
@@ -277,6 +347,7 @@ class Simulation {
   }
 
   void setCommand(const py::object& which, double value, double rate) {
+    Lock lock(*this);
     const int i = actuatorIndex(which);
     if (!std::isfinite(value)) throw Error("set_command: value is not finite (" + numberText(value) + ")");
     if (!std::isfinite(rate)) throw Error("set_command: rate is not finite (" + numberText(rate) + ")");
@@ -284,18 +355,21 @@ class Simulation {
   }
 
   void setCommands(const py::object& values) {
+    Lock lock(*this);
     VecX c;
     readVector(values, "commands", "na", static_cast<int>(world().actuators().size()), c);
     for (int i = 0; i < c.size(); ++i) world().commands().value[static_cast<std::size_t>(i)] = c[i];
   }
 
   py::array_t<double> getState() {
+    Lock lock(*this);
     py::array_t<double> out(static_cast<py::ssize_t>(world().stateSize()));
     world().getState(out.mutable_data());
     return out;
   }
   void setState(const py::object& x) {
     const Array a = toArray(x, "state");
+    Lock lock(*this);
     const std::size_t n = world().stateSize();
     std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
     if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
@@ -304,8 +378,20 @@ class Simulation {
   }
 
  private:
-  std::unique_ptr<sc::Runner> runner_;
+  std::shared_ptr<sc::Runner> runner_;
+  ModelPtr model_;
+  py::object model_object_;
+  mutable std::mutex mutex_;
 };
+
+// A property of the simulation read under its lock: locked([](Simulation& s) { ... }).
+template <class F>
+auto locked(F f) {
+  return [f](Simulation& s) {
+    Simulation::Lock lock(s);
+    return f(s);
+  };
+}
 
 py::dict forceTorque(const fulcrum::ForceTorqueReading& r) {
   py::dict d;
@@ -330,14 +416,6 @@ py::dict sensorsDict(const fulcrum::SensorReadings& s) {
   for (const auto& r : s.ft) ft.append(forceTorque(r));
   d["ft"] = ft;
   return d;
-}
-
-const char* footContactName(sim::FootContact c) {
-  switch (c) {
-    case sim::FootContact::Lifted: return "lifted";
-    case sim::FootContact::Touching: return "touching";
-    default: return "partial";
-  }
 }
 
 }  // namespace
@@ -407,7 +485,7 @@ PYBIND11_MODULE(_fulcrum, m) {
       [](const ModelPtr& mp, PyData& d, const py::object& q, const py::object& v, const py::object& tau) {
         checkPair(mp, d, "aba");
         VecX qq, vv, tt;
-        readVector(q, "q", "nq", mp->nq, qq);
+        readConfiguration(*mp, q, "q", qq);
         readVector(v, "v", "nv", mp->nv, vv);
         readVector(tau, "tau", "nv", mp->nv, tt);
         return vectorOut(fulcrum::aba(*mp, d.data, qq, vv, tt));
@@ -419,7 +497,7 @@ PYBIND11_MODULE(_fulcrum, m) {
       [](const ModelPtr& mp, PyData& d, const py::object& q, const py::object& v, const py::object& a) {
         checkPair(mp, d, "rnea");
         VecX qq, vv, aa;
-        readVector(q, "q", "nq", mp->nq, qq);
+        readConfiguration(*mp, q, "q", qq);
         readVector(v, "v", "nv", mp->nv, vv);
         readVector(a, "a", "nv", mp->nv, aa);
         return vectorOut(fulcrum::rnea(*mp, d.data, qq, vv, aa));
@@ -431,7 +509,7 @@ PYBIND11_MODULE(_fulcrum, m) {
       [](const ModelPtr& mp, PyData& d, const py::object& q) {
         checkPair(mp, d, "crba");
         VecX qq;
-        readVector(q, "q", "nq", mp->nq, qq);
+        readConfiguration(*mp, q, "q", qq);
         return MatX(fulcrum::crba(*mp, d.data, qq));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "Joint-space inertia matrix M(q) (nv, nv), armature included.");
@@ -440,7 +518,7 @@ PYBIND11_MODULE(_fulcrum, m) {
       [](const ModelPtr& mp, PyData& d, const py::object& q, const py::object& v) {
         checkPair(mp, d, "centroidal");
         VecX qq, vv;
-        readVector(q, "q", "nq", mp->nq, qq);
+        readConfiguration(*mp, q, "q", qq);
         readVector(v, "v", "nv", mp->nv, vv);
         fulcrum::computeCentroidalMomentum(*mp, d.data, qq, vv);
         return py::make_tuple(vectorOut(d.data.com), vectorOut(d.data.vcom), vectorOut(d.data.hg.m));
@@ -458,52 +536,53 @@ PYBIND11_MODULE(_fulcrum, m) {
            "n physics steps with the scenario's controller (unless external_control) and pushes; the GIL is released.")
       .def("step1", &Simulation::step1, "First half of a step: the scenario's pushes, kinematics, contact, and the sensors when control_due.")
       .def("step2", &Simulation::step2, "Second half: actuators from the held commands, dynamics, integration.")
-      .def_property_readonly("control_due", [](Simulation& s) { return s.world().controlDue(); })
+      .def_property_readonly("control_due", locked([](Simulation& s) { return s.world().controlDue(); }))
       .def_property("external_control", &Simulation::externalControl, &Simulation::setExternalControl,
                     "True: the scenario's controller is detached; the commands are what Python sets.")
-      .def_property_readonly("time", [](Simulation& s) { return s.world().state().t; })
-      .def_property_readonly("step_count", [](Simulation& s) { return s.world().state().step; })
-      .def_property_readonly("planned_steps", [](Simulation& s) { return s.runner().plannedSteps(); })
-      .def_property_readonly("dt", [](Simulation& s) { return s.world().config().dt; })
-      .def_property_readonly("control_every", [](Simulation& s) { return s.world().config().control_every; })
-      .def_property_readonly("name", [](Simulation& s) { return s.runner().spec().name; })
-      .def_property_readonly("state_hash", [](Simulation& s) { return sim::hex64(s.world().stateHash()); })
-      .def_property_readonly("model", [](Simulation& s) { return std::make_shared<Model>(s.world().model()); },
-                             "A copy of the world's model (armatures of the actuators included).")
-      .def_property_readonly("joint_names", [](Simulation& s) { return s.world().model().joint_names; })
-      .def_property_readonly("q", [](Simulation& s) { return vectorOut(s.world().state().q); })
-      .def_property_readonly("v", [](Simulation& s) { return vectorOut(s.world().state().v); })
-      .def_property_readonly("tau", [](Simulation& s) { return vectorOut(s.world().jointTorques()); },
+      .def_property_readonly("time", locked([](Simulation& s) { return s.world().state().t; }))
+      .def_property_readonly("step_count", locked([](Simulation& s) { return s.world().state().step; }))
+      .def_property_readonly("planned_steps", locked([](Simulation& s) { return s.runner().plannedSteps(); }))
+      .def_property_readonly("dt", locked([](Simulation& s) { return s.world().config().dt; }))
+      .def_property_readonly("control_every", locked([](Simulation& s) { return s.world().config().control_every; }))
+      .def_property_readonly("name", locked([](Simulation& s) { return s.runner().spec().name; }))
+      .def_property_readonly("state_hash", locked([](Simulation& s) { return sim::hex64(s.world().stateHash()); }))
+      .def_property_readonly("model", &Simulation::modelObject,
+                             "The world's model (armatures of the actuators included): one object for the "
+                             "simulation's life, so fulcrum.Data(s.model) pairs with s.model.")
+      .def_property_readonly("joint_names", locked([](Simulation& s) { return s.world().model().joint_names; }))
+      .def_property_readonly("q", locked([](Simulation& s) { return vectorOut(s.world().state().q); }))
+      .def_property_readonly("v", locked([](Simulation& s) { return vectorOut(s.world().state().v); }))
+      .def_property_readonly("tau", locked([](Simulation& s) { return vectorOut(s.world().jointTorques()); }),
                              "Joint torques applied in the last step (nv,).")
       .def_property_readonly("actuator_names",
-                             [](Simulation& s) {
+                             locked([](Simulation& s) {
                                std::vector<std::string> n;
                                for (const auto& a : s.world().actuators()) n.push_back(a.joint);
                                return n;
-                             })
+                             }))
       .def_property_readonly("actuator_modes",
-                             [](Simulation& s) {
+                             locked([](Simulation& s) {
                                std::vector<std::string> n;
                                for (const auto& a : s.world().actuators()) n.emplace_back(fulcrum::actuatorModeName(a.mode));
                                return n;
-                             })
+                             }))
       .def("set_command", &Simulation::setCommand, py::arg("actuator"), py::arg("value"), py::arg("rate") = 0.0,
            "Sets one actuator's held command (index or joint name): torque, w_d or q_d (rate: qdot_d, position mode).")
       .def_property(
-          "commands", [](Simulation& s) { return vectorOut(s.world().commands().value.data(), s.world().commands().value.size()); },
+          "commands", locked([](Simulation& s) { return vectorOut(s.world().commands().value.data(), s.world().commands().value.size()); }),
           &Simulation::setCommands, "Held command values (na,).")
       .def_property_readonly("command_rates",
-                             [](Simulation& s) { return vectorOut(s.world().commands().rate.data(), s.world().commands().rate.size()); })
-      .def_property_readonly("sensors", [](Simulation& s) { return sensorsDict(s.world().sensors()); },
+                             locked([](Simulation& s) { return vectorOut(s.world().commands().rate.data(), s.world().commands().rate.size()); }))
+      .def_property_readonly("sensors", locked([](Simulation& s) { return sensorsDict(s.world().sensors()); }),
                              "Readings held since the last controller update: t, q, v, imu_quaternion (w,x,y,z), gyro, ft.")
       .def_property_readonly("sole_names",
-                             [](Simulation& s) {
+                             locked([](Simulation& s) {
                                std::vector<std::string> n;
                                for (const auto& so : s.world().contact().soles()) n.push_back(so.spec.name);
                                return n;
-                             })
+                             }))
       .def_property_readonly("sole_wrenches",
-                             [](Simulation& s) {
+                             locked([](Simulation& s) {
                                py::list out;
                                for (const auto& w : s.world().soleWrenches()) {
                                  py::dict d;
@@ -511,14 +590,14 @@ PYBIND11_MODULE(_fulcrum, m) {
                                  d["force"] = vectorOut(w.force_world);
                                  d["cop"] = vectorOut(w.cop_world);
                                  d["normal_force"] = w.normal_force;
-                                 d["status"] = footContactName(w.status);
+                                 d["status"] = sim::footContactName(w.status);
                                  d["points_in_contact"] = w.points_in_contact;
                                  out.append(d);
                                }
                                return out;
-                             },
+                             }),
                              "Ground-to-foot wrench per sole (world, about the origin), of the last evaluation.")
-      .def_property_readonly("state_size", [](Simulation& s) { return s.world().stateSize(); })
+      .def_property_readonly("state_size", locked([](Simulation& s) { return s.world().stateSize(); }))
       .def("get_state", &Simulation::getState, "The whole state as one flat array (World::getState).")
       .def("set_state", &Simulation::setState, py::arg("state"), "Restores a get_state() array (validated).");
 

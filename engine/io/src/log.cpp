@@ -98,9 +98,17 @@ void hashInertia(std::uint64_t& h, const Inertia& I) {
 
 }  // namespace
 
+void hex64(std::uint64_t x, char* out) {
+  static constexpr char digits[] = "0123456789abcdef";
+  out[0] = '0';
+  out[1] = 'x';
+  for (int k = 0; k < 16; ++k) out[2 + k] = digits[(x >> (60 - 4 * k)) & 0xf];
+  out[18] = '\0';
+}
+
 std::string hex64(std::uint64_t x) {
-  char b[24];
-  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(x));
+  char b[kHex64Size];
+  hex64(x, b);
   return b;
 }
 

@@ -146,4 +146,23 @@ void ContactModel::compute(const Model& model, const Data& data, const Ground& g
   }
 }
 
+const char* pointContactName(PointContact c) {
+  switch (c) {
+    case PointContact::Lifted: return "lifted";
+    case PointContact::Touching: return "touching";
+    case PointContact::Sliding: return "sliding";
+  }
+  return "unknown";
+}
+
+const char* footContactName(FootContact c) {
+  switch (c) {
+    case FootContact::Lifted: return "lifted";
+    case FootContact::Touching: return "touching";
+    case FootContact::Sliding: return "sliding";
+    case FootContact::Partial: return "partial";
+  }
+  return "unknown";
+}
+
 }  // namespace fulcrum::sim

@@ -13,9 +13,14 @@
  * caller's buffer (as MuJoCo's mj_loadXML). Queries that return a count return
  * -1 on a NULL handle, queries that return a double return NaN.
  *
- * Threads: a model may be shared by threads (it is never modified); a data or
- * sim handle must be used by one thread at a time. Nothing here allocates per
- * algorithm call or per step (but for the message of a failure). */
+ * Threads: a model may be shared by threads (it is never modified; a sim's
+ * model too, while no thread steps or frees that sim). A data or sim handle must
+ * be used by one thread at a time: the caller serialises every call on it
+ * (queries included: they read state a step writes), as with MuJoCo's mjData.
+ * Different handles may be used by different threads at once. The C API takes
+ * no lock itself (the Python module's Simulation does). Nothing here allocates
+ * per algorithm call, per step or per state hash (but for the message of a
+ * failure). */
 #ifndef FULCRUM_FULCRUM_H
 #define FULCRUM_FULCRUM_H
 
@@ -50,6 +55,10 @@ extern "C" {
 #define FULCRUM_CONTACT_TOUCHING 1
 #define FULCRUM_CONTACT_SLIDING 2
 #define FULCRUM_CONTACT_PARTIAL 3
+
+/* The name of a FULCRUM_CONTACT_* status: "lifted", "touching", "sliding",
+ * "partial" (the names Python, the CLI and the logs use); "unknown" otherwise. */
+FULCRUM_C_API const char* fulcrum_contact_status_name(int status);
 
 /* Size of a buffer that holds a state hash ("0x" + 16 hex digits + NUL). */
 #define FULCRUM_HASH_SIZE 19

@@ -10,4 +10,6 @@
 #include "fulcrum/engine/aba.h"
 #include "fulcrum/engine/centroidal.h"
 #include "fulcrum/engine/robot_io.h"
+#include "fulcrum/engine/inputs.h"
+#include "fulcrum/engine/numbers.h"
 #include "fulcrum/version.h"

@@ -38,6 +38,9 @@ inline constexpr std::int64_t kMaxLogSteps = 1000000000;
 
 // "0x" and 16 lower-case hex digits.
 std::string hex64(std::uint64_t x);
+// The same text written in place, without allocating: out holds kHex64Size chars ("0x" + 16 digits + NUL).
+inline constexpr std::size_t kHex64Size = 19;
+void hex64(std::uint64_t x, char* out);
 
 // FNV-1a over the resolved numbers of a model: name, base kind, sizes, tree,
 // joint placements, axes, inertias, limits, armature, damping, frames, world

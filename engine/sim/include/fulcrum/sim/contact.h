@@ -50,6 +50,12 @@ struct SoleSpec {
 enum class PointContact : unsigned char { Lifted = 0, Touching = 1, Sliding = 2 };
 enum class FootContact : unsigned char { Lifted = 0, Touching = 1, Sliding = 2, Partial = 3 };
 
+// The one name of each status ("lifted", "touching", "sliding", "partial"), used
+// by the C API (fulcrum_contact_status_name), Python (sole_wrenches' "status"),
+// the CLI and the logs; "unknown" for a value outside the enum.
+const char* pointContactName(PointContact c);
+const char* footContactName(FootContact c);
+
 struct ContactPointState {
   Vec3 anchor = Vec3::Zero();  // tangential spring anchor, ground frame (z = 0)
   PointContact status = PointContact::Lifted;
