@@ -135,8 +135,7 @@ TEST(Locale, NumberReadersAndWritersIgnoreTheLocale) {
     scenario::parseScenarioText("robot: {urdf: " + urdf + "}\nphysics: {dt: 1e12}\n", "x.yaml", "/");
     ADD_FAILURE() << "an absurd dt was accepted";
   } catch (const scenario::ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("1000000000000"), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find(','), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("physics.dt: absurd value 1e+12"), std::string::npos) << e.what();
   }
 }
 
