@@ -537,6 +537,7 @@ std::vector<SweepRow> runVariants(const SweepSpec& sp, const std::vector<std::si
   // A thread the system refuses (std::system_error) only narrows the pool; with
   // none started the variants run on this thread after the loop below is skipped.
   std::vector<std::thread> pool;
+  pool.reserve(jobs);  // before any thread starts: growing it later could throw with threads running
   for (unsigned t = 0; t < jobs; ++t) {
     try {
       pool.emplace_back(work);

@@ -73,7 +73,7 @@ def test_wrong_shapes_are_value_errors(model):
         fulcrum.aba_batch(m, Q, V[:3], V)
     with pytest.raises(ValueError, match=r"TAU must have shape \(4, nv\) = \(4, 32\), got \(32,\)"):
         fulcrum.aba_batch(m, Q, V, V[0])
-    with pytest.raises(ValueError, match="threads must be >= 0"):
+    with pytest.raises(ValueError, match=r"threads = -1 is out of range \[0, 256\]"):
         fulcrum.aba_batch(m, Q, V, V, threads=-1)
 
 

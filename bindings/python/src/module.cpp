@@ -355,9 +355,10 @@ class Simulation {
   }
 
   void setCommands(const py::object& values) {
+    const Array a = toArray(values, "commands");  // any Python conversion before the lock
     Lock lock(*this);
     VecX c;
-    readVector(values, "commands", "na", static_cast<int>(world().actuators().size()), c);
+    readVector(a, "commands", "na", static_cast<int>(world().actuators().size()), c);
     for (int i = 0; i < c.size(); ++i) world().commands().value[static_cast<std::size_t>(i)] = c[i];
   }
 
