@@ -158,3 +158,6 @@ target_compile_definitions(test_sweep PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME cli.usage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/usage_test.py
          $<TARGET_FILE:fulcrum> ${PROJECT_SOURCE_DIR})
+
+# Numbers do not depend on the process locale (de_DE.UTF-8 from scripts/setup.sh).
+fulcrum_add_test(test_locale locale_test.cpp LIBS fulcrum::control nlohmann_json::nlohmann_json)
