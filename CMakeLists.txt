@@ -100,6 +100,7 @@ add_subdirectory(engine)
 add_subdirectory(robots)
 add_subdirectory(control)
 add_subdirectory(scenarios)
+add_subdirectory(viewer/page)
 add_subdirectory(bindings)
 add_subdirectory(apps)
 

@@ -14,7 +14,7 @@ add_library(fulcrum_cli_commands STATIC
   cli/sweep_command.cpp
 )
 target_link_libraries(fulcrum_cli_commands PUBLIC
-  fulcrum::engine fulcrum::robots fulcrum::io fulcrum::control fulcrum::scenario CLI11::CLI11 nlohmann_json::nlohmann_json fulcrum_internal_json)
+  fulcrum::engine fulcrum::robots fulcrum::io fulcrum::control fulcrum::scenario fulcrum::view CLI11::CLI11 nlohmann_json::nlohmann_json fulcrum_internal_json)
 target_compile_options(fulcrum_cli_commands PRIVATE ${FULCRUM_WARNINGS})
 
 add_executable(fulcrum cli/main.cpp)

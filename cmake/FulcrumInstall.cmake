@@ -13,7 +13,7 @@ install(TARGETS fulcrum RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Public headers: each library's include/ folder, and the generated version.h.
 foreach(_dir engine/include engine/sim/include engine/io/include robots/include control/include
-             scenarios/include bindings/c/include)
+             scenarios/include viewer/page/include bindings/c/include)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${_dir})
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
             FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
@@ -46,14 +46,26 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${FULCRUM_DATA_DE
         FILES_MATCHING PATTERN "*.yaml" PATTERN "README.md" PATTERN "include" EXCLUDE PATTERN "src" EXCLUDE)
 install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_run.py DESTINATION ${FULCRUM_DATA_DESTINATION}/scripts)
 # fulcrum view's page sources and the library files it inlines (with their
-# licenses), when viewer/node_modules is there (npm ci) at configure time.
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/viewer/src DESTINATION ${FULCRUM_DATA_DESTINATION}/viewer)
-set(FULCRUM_VIEWER_LIBS
-  three/build/three.core.js three/build/three.module.js three/examples/jsm/controls/OrbitControls.js three/LICENSE
-  uplot/dist/uPlot.esm.js uplot/dist/uPlot.min.css uplot/LICENSE)
-foreach(f ${FULCRUM_VIEWER_LIBS})
-  if(EXISTS ${PROJECT_SOURCE_DIR}/viewer/node_modules/${f})
-    get_filename_component(d ${f} DIRECTORY)
-    install(FILES ${PROJECT_SOURCE_DIR}/viewer/node_modules/${f} DESTINATION ${FULCRUM_DATA_DESTINATION}/viewer/node_modules/${d})
-  endif()
-endforeach()
+# licenses). The library files are looked up when `cmake --install` runs, not at
+# configure time (so an `npm ci` after configuring counts); when one is missing
+# the install fails, naming it and the fix. -DFULCRUM_INSTALL_VIEWER=OFF
+# installs no viewer (`fulcrum view` then needs --viewer-dir).
+option(FULCRUM_INSTALL_VIEWER "Install fulcrum view's page files (needs viewer/node_modules: npm ci in viewer/)" ON)
+if(FULCRUM_INSTALL_VIEWER)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/viewer/src DESTINATION ${FULCRUM_DATA_DESTINATION}/viewer)
+  set(FULCRUM_VIEWER_LIBS
+    three/build/three.core.js three/build/three.module.js three/examples/jsm/controls/OrbitControls.js three/LICENSE
+    uplot/dist/uPlot.esm.js uplot/dist/uPlot.min.css uplot/LICENSE)
+  install(CODE "
+    set(_modules \"${PROJECT_SOURCE_DIR}/viewer/node_modules\")
+    foreach(_f ${FULCRUM_VIEWER_LIBS})
+      if(NOT EXISTS \"\${_modules}/\${_f}\")
+        message(FATAL_ERROR \"fulcrum: \${_modules}/\${_f} is missing: the installed 'fulcrum view' would have no JavaScript. \"
+                            \"Run 'npm ci' in ${PROJECT_SOURCE_DIR}/viewer (as scripts/setup.sh does) and install again, \"
+                            \"or configure with -DFULCRUM_INSTALL_VIEWER=OFF.\")
+      endif()
+      get_filename_component(_d \"\${_f}\" DIRECTORY)
+      file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${FULCRUM_DATA_DESTINATION}/viewer/node_modules/\${_d}\" TYPE FILE
+           FILES \"\${_modules}/\${_f}\")
+    endforeach()")
+endif()

@@ -130,23 +130,35 @@ add_dependencies(test_faults fulcrum)
 target_compile_definitions(test_faults PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
 
 # fulcrum view (docs/viewer.md): the command's inputs and outputs (node, no
-# browser), and the page in Debian's chromium headless (skipped, exit 77, only
-# when chromium cannot start). Both need viewer/node_modules (npm ci, run by
-# scripts/setup.sh).
+# browser), and the page in Debian's chromium headless. Both need node and
+# viewer/node_modules (npm ci, run by scripts/setup.sh). They are registered
+# either way: without node, or when chromium cannot start, they exit 77 (ctest:
+# skipped, with the reason), except under CI=true, where either is a failure.
 find_program(FULCRUM_NODE node)
-if(FULCRUM_NODE)
-  add_test(NAME viewer.cli
-    COMMAND ${FULCRUM_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/cli_test.mjs --fulcrum $<TARGET_FILE:fulcrum>
-            --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_cli --repo ${PROJECT_SOURCE_DIR} --shared ${FULCRUM_SHARED_ROBOTS})
-  add_test(NAME viewer.browser
-    COMMAND ${FULCRUM_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/browser_test.mjs --fulcrum $<TARGET_FILE:fulcrum>
-            --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser --repo ${PROJECT_SOURCE_DIR} --shared ${FULCRUM_SHARED_ROBOTS}
-            --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser_kick.png)
-  set_tests_properties(viewer.cli PROPERTIES TIMEOUT 600)
-  set_tests_properties(viewer.browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
-else()
-  message(STATUS "node not found: the viewer tests (viewer.cli, viewer.browser) are not registered (scripts/setup.sh installs nodejs)")
+set(_viewer_args --fulcrum $<TARGET_FILE:fulcrum> --repo ${PROJECT_SOURCE_DIR} --shared ${FULCRUM_SHARED_ROBOTS})
+foreach(_t cli browser)
+  if(FULCRUM_NODE)
+    set(_cmd ${FULCRUM_NODE} ${PROJECT_SOURCE_DIR}/viewer/test/${_t}_test.mjs ${_viewer_args} --work ${CMAKE_CURRENT_BINARY_DIR}/viewer_${_t})
+    if(_t STREQUAL "browser")
+      list(APPEND _cmd --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser_kick.png)
+    endif()
+  else()
+    set(_cmd ${FULCRUM_BASH} -c "echo 'viewer.${_t}: node was not found when configuring (scripts/setup.sh installs nodejs; then reconfigure)'; if [ \"$CI\" = true ]; then echo 'CI=true: a missing node is a failure'; exit 1; fi; exit 77")
+  endif()
+  add_test(NAME viewer.${_t} COMMAND ${_cmd})
+  set_tests_properties(viewer.${_t} PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()
+set_tests_properties(viewer.browser PROPERTIES RUN_SERIAL TRUE)
+if(NOT FULCRUM_NODE)
+  message(STATUS "node not found: the viewer tests (viewer.cli, viewer.browser) will report skipped (failed under CI=true); scripts/setup.sh installs nodejs")
 endif()
+
+# The page library (fulcrum::view): meshes read by assimp (a COLLADA file the
+# test writes), the shared G1 and H1 pages with every mesh within their size,
+# signals.csv and summary.json checked against the log.
+fulcrum_add_test(test_view view_page_test.cpp LIBS fulcrum::view nlohmann_json::nlohmann_json PREFIX "view.")
+target_compile_definitions(test_view PRIVATE FULCRUM_VIEWER_SOURCE="${PROJECT_SOURCE_DIR}/viewer")
+
 # Sweeps (docs/sweeps.md): the sweep file, the variants, the thread pool, and
 # `fulcrum sweep` as a subprocess (jobs 1 = jobs 2, kill and --resume, --logs).
 fulcrum_add_test(test_sweep sweep_test.cpp PREFIX "sweep.")

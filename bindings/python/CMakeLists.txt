@@ -18,7 +18,7 @@ set(FULCRUM_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/fulcrum)
 file(MAKE_DIRECTORY ${FULCRUM_PYTHON_PACKAGE_DIR})
 
 pybind11_add_module(_fulcrum MODULE src/module.cpp)
-target_link_libraries(_fulcrum PRIVATE fulcrum::engine fulcrum::robots fulcrum::sim fulcrum::io fulcrum::scenario)
+target_link_libraries(_fulcrum PRIVATE fulcrum::engine fulcrum::robots fulcrum::sim fulcrum::io fulcrum::scenario fulcrum::view)
 target_compile_options(_fulcrum PRIVATE ${FULCRUM_WARNINGS})
 # The package-relative RPATH: <libdir>/python3/dist-packages/fulcrum -> <libdir>.
 set(FULCRUM_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/fulcrum)

@@ -43,7 +43,7 @@ for need in include/fulcrum/fulcrum.hpp include/fulcrum/fulcrum.h include/fulcru
             share/fulcrum/robots/models/humanoid26.urdf share/fulcrum/scripts/plot_run.py bin/fulcrum; do
   [ -e "$P/$need" ] || fail "missing $need"
 done
-for lib in engine sim io robots control scenario c; do
+for lib in engine sim io robots control scenario view c; do
   ls "$P/$LIBDIR"/libfulcrum_$lib.so.0.2* >/dev/null 2>&1 || fail "missing libfulcrum_$lib.so with SOVERSION 0.2"
 done
 [ -z "$(find "$P/include" -path '*/src/*' -o -name 'pass.h' -o -name 'json_describe.h')" ] || fail "internal headers installed"
@@ -54,11 +54,17 @@ done
 (cd "$WORK" && "$P/bin/fulcrum" run "$P/share/fulcrum/scenarios/pendulum_moving_floor_2dof.yaml" --duration 0.1 \
    --out "$WORK/run" --quiet) || fail "installed scenario did not run from the moved prefix"
 grep -q '"state_hash"' "$WORK/run/summary.json" || fail "no state_hash in summary.json"
-# The replay page, from the installed viewer files (installed when viewer/node_modules was there).
-if [ -e "$P/share/fulcrum/viewer/node_modules/three/build/three.core.js" ]; then
-  "$P/bin/fulcrum" view "$WORK/run" --quiet || fail "fulcrum view failed from the moved prefix"
-  grep -q 'id="fulcrum-data"' "$WORK/run/view.html" || fail "no data in the page fulcrum view wrote from the moved prefix"
-fi
+# The replay page, from the installed viewer files (cmake --install copies them
+# from viewer/node_modules, or fails naming the missing file): always checked.
+for f in src/index.html src/viewer.js node_modules/three/build/three.core.js node_modules/three/build/three.module.js \
+         node_modules/three/examples/jsm/controls/OrbitControls.js node_modules/uplot/dist/uPlot.esm.js \
+         node_modules/uplot/dist/uPlot.min.css node_modules/three/LICENSE node_modules/uplot/LICENSE; do
+  [ -f "$P/share/fulcrum/viewer/$f" ] || fail "the installed viewer lacks share/fulcrum/viewer/$f (fulcrum view would fail)"
+done
+"$P/bin/fulcrum" view "$WORK/run" --quiet || fail "fulcrum view failed from the moved prefix"
+grep -q 'id="fulcrum-data"' "$WORK/run/view.html" || fail "no data in the page fulcrum view wrote from the moved prefix"
+grep -q 'data-module="three/core"' "$WORK/run/view.html" || fail "the page fulcrum view wrote from the moved prefix has no three.js"
+# The Python module's fulcrum.view finds the same installed files (below, 4c).
 
 # 4a. C++ consumer with find_package.
 cmake -S "$SRC/tests/install/consumer_cpp" -B "$WORK/consumer_cpp" -DCMAKE_PREFIX_PATH="$P" \
@@ -91,6 +97,8 @@ a = fulcrum.aba(m, d, q, np.zeros(m.nv), np.zeros(m.nv))
 # Free fall at rest: the base falls at g, the joints do not move.
 assert np.allclose(a[3:6], [0.0, 0.0, -9.81], rtol=0, atol=1e-9), a[:6]
 assert np.abs(a[:3]).max() < 1e-9 and np.abs(a[6:]).max() < 1e-9, a
+page = fulcrum.view('$WORK/run', '$WORK/run/view_py.html')
+assert open(page, encoding='utf-8').read().count('data-module=') == 7, page
 print('python', fulcrum.__file__, m.nv)
 " || fail "Python module from the moved prefix"
 else

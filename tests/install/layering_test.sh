@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The libraries depend only downward (docs/embedding.md, "Libraries"):
-#   engine <- sim <- io;  engine <- robots;  engine <- control;  all <- scenario <- c
+#   engine <- sim <- io;  engine <- robots;  engine <- control;  all <- scenario <- c;  scenario <- view
 # Checked twice: the #include lines of each library's public headers and
 # sources, and the DT_NEEDED entries of the built shared libraries.
 #   layering_test.sh SOURCE_DIR LIB_DIR
@@ -28,6 +28,7 @@ check_includes sim engine/sim "fulcrum/engine/"
 check_includes io engine/io "fulcrum/engine/" "fulcrum/sim/"
 check_includes robots robots "fulcrum/engine/"
 check_includes control control "fulcrum/engine/"
+check_includes view viewer/page "fulcrum/engine/" "fulcrum/sim/" "fulcrum/io/" "fulcrum/robots/" "fulcrum/scenario/"
 # Eigen is the engine's only third-party dependency.
 others="$(grep -rhoE '#include <[a-z_]+[/.][^>]*>' "$SRC/engine/include" "$SRC/engine/src" | grep -vE '<Eigen/' || true)"
 [ -z "$others" ] || fail "fulcrum::engine includes a non-Eigen library header: $others"
@@ -52,5 +53,6 @@ check_needed sim libfulcrum_engine
 check_needed io libfulcrum_sim libfulcrum_engine
 check_needed robots libfulcrum_engine liburdfdom libconsole_bridge libtinyxml
 check_needed control libfulcrum_engine
+check_needed view libfulcrum_ libassimp
 [ $status = 0 ] && echo "layering: OK"
 exit $status

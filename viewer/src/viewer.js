@@ -24,8 +24,12 @@ function load() {
   d.zmp = decode(d.zmp, Float32Array);
   d.zmp_valid = decode(d.zmp_valid, Uint8Array);
   for (const m of d.meshes) {
-    m.positions = decode(m.positions, Float32Array);
-    m.indices = decode(m.indices, Uint32Array);
+    // Positions quantised to Uint16 over the mesh's box (origin + k * step).
+    const q = decode(m.positions, Uint16Array);
+    const p = new Float32Array(q.length);
+    for (let i = 0; i < q.length; ++i) p[i] = m.origin[i % 3] + q[i] * m.step[i % 3];
+    m.positions = p;
+    m.indices = decode(m.indices, m.index_bits === 16 ? Uint16Array : Uint32Array);
   }
   for (const p of d.plots) {
     p.t = decode(p.t, Float32Array);
@@ -87,12 +91,33 @@ function parseHashTime() {
   return Number.isFinite(t) ? t : null;
 }
 
+// The 3D view, or, when WebGL cannot start (no GPU, WebGL disabled), a notice
+// in its place and a view that draws nothing: the plots and the clock still work.
+function createSceneOrNotice(container, d) {
+  try {
+    return createScene(container, d);
+  } catch (e) {
+    container.textContent = '';
+    const box = document.createElement('div');
+    box.id = 'no3d';
+    box.textContent = `The 3D view is not available: WebGL could not start in this browser (${e && e.message ? e.message : e}). ` +
+      'The plots, the clock and the controls work; open the page in a browser with WebGL enabled to see the robot.';
+    container.append(box);
+    const none = { x: NaN, y: NaN, depth: NaN };
+    return {
+      webgl: false, renders: 0,
+      setFrame() {}, render() {}, resize() {}, setFollow() {}, markLink() {},
+      project() { return none; }, linkPosition() { return [NaN, NaN, NaN]; },
+    };
+  }
+}
+
 export function start() {
   const d = load();
   showInfo(d);
   const F = d.frames;
   const tFirst = d.frame_t[0], tLast = d.frame_t[F - 1];
-  const view = createScene(document.getElementById('view3d'), d);
+  const view = createSceneOrNotice(document.getElementById('view3d'), d);
   const slider = document.getElementById('slider');
   const playButton = document.getElementById('play');
   const speedSelect = document.getElementById('speed');
@@ -238,6 +263,7 @@ export function start() {
     render() { view.render(true); },
     plotCursors() { return plots.items.map((it) => parseFloat(it.line.style.left)); },
     plotRects() { return plots.items.map((it) => { const r = it.u.over.getBoundingClientRect(); return { left: r.left, top: r.top, width: r.width, height: r.height }; }); },
+    webgl: view.webgl !== false,
     ready: true,
   };
   requestAnimationFrame(tick);

@@ -1,21 +1,19 @@
 // The page of `fulcrum view` in headless chromium (docs/viewer.md): a humanoid
-// run and a pendulum run on the tilting floor. Exit 77 (ctest: skipped) only
-// when chromium cannot start.
+// run and a pendulum run on the tilting floor, the pages of every scenario and
+// shared robot, and a page in a chromium without WebGL. Exit 77 (ctest:
+// skipped) only when chromium cannot start, and under CI=true not even then (exit 1).
 //
 //   node browser_test.mjs --fulcrum BIN --work DIR --repo SRC [--shared ROBOTS] [--screenshot FILE.png]
 import fs from 'node:fs';
 import path from 'node:path';
-import { Tally, args, decodePng, logColumns, mustRun, run, sharedRobotScenarios, startBrowser } from './lib.mjs';
+import { Tally, args, cannotRun, decodePng, logColumns, mustRun, run, sharedRobotScenarios, startBrowser } from './lib.mjs';
 
 const a = args(process.argv);
 const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
 const BACKGROUND = [0x2a, 0x2f, 0x36];  // scene.background in scene.js
 
 const { browser, why, profile } = await startBrowser();
-if (!browser) {
-  console.log(`SKIP: ${why}`);
-  process.exit(77);
-}
+if (!browser) cannotRun(why);
 const T = new Tally();
 fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
@@ -75,8 +73,8 @@ async function shot(page) {
   return decodePng(Buffer.from(await page.screenshot({ type: 'png' })));
 }
 
-async function open(file, hash = '') {
-  const page = await browser.newPage();
+async function open(file, hash = '', b = browser) {
+  const page = await b.newPage();
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e.message)));
@@ -275,6 +273,40 @@ try {
     T.check(`${name}: loads without errors, draws, the robot in the frame`, errors.length === 0 && nb.colors > 50 && inFrame,
       `ready ${Math.round(readyAt)} ms, ${nb.colors} colours${errors.length ? ', ' + errors[0] : ''}${inFrame ? '' : ', a link outside the frame'}`);
     await page.close();
+  }
+  // Without WebGL (chromium --disable-webgl --disable-3d-apis): the page says
+  // the 3D view is not available, and the plots, the clock and seeking work.
+  const noGl = await startBrowser(['--disable-webgl', '--disable-3d-apis']);
+  if (!noGl.browser) {
+    T.check('no WebGL: chromium starts with --disable-webgl --disable-3d-apis', false, noGl.why);
+  } else {
+    try {
+      const { page, errors } = await open(path.join(kick, 'view.html'), '', noGl.browser);
+      const st = await page.evaluate(() => {
+        const n = document.getElementById('no3d');
+        const r = n ? n.getBoundingClientRect() : null;
+        return { webgl: window.fulcrumViewer.webgl, notice: n ? n.textContent : '', visible: Boolean(r && r.width > 100 && r.height > 10),
+          canvases: document.querySelectorAll('#view3d canvas').length, plots: document.querySelectorAll('#plots .plot').length };
+      });
+      T.check('no WebGL: the page says the 3D view is not available', st.webgl === false && st.visible && /WebGL could not start/.test(st.notice) && st.canvases === 0,
+        st.notice.slice(0, 90));
+      const t = logColumns(fulcrum, path.join(kick, 'run.flog'), ['t']).t;
+      const tf = t[0], tl = t[t.length - 1];
+      await page.evaluate((x) => window.fulcrumViewer.seek(x), tf + 0.25 * (tl - tf));
+      const c1 = await page.evaluate(() => window.fulcrumViewer.plotCursors());
+      await page.evaluate((x) => window.fulcrumViewer.seek(x), tf + 0.75 * (tl - tf));
+      const c2 = await page.evaluate(() => window.fulcrumViewer.plotCursors());
+      const clock = await page.evaluate(() => document.getElementById('time').textContent);
+      T.check('no WebGL: the plots are drawn and follow the clock', st.plots === 4 && c1.length === 4 && c1.every((x, i) => c2[i] - x > 20) && /^t = /.test(clock),
+        `${st.plots} plots, cursors moved ${c1.map((x, i) => (c2[i] - x).toFixed(0)).join(' ')} px, ${clock}`);
+      // Only three.js's own report of the missing context reaches the console.
+      const others = errors.filter((e) => !/WebGL/.test(e));
+      T.check('no WebGL: no page errors', others.length === 0, others.slice(0, 3).join(' | '));
+      await page.close();
+    } finally {
+      await noGl.browser.close();
+      fs.rmSync(noGl.profile, { recursive: true, force: true });
+    }
   }
 } finally {
   await browser.close();

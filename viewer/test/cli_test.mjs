@@ -159,7 +159,8 @@ function statusesAgree(dir, page) {
 // ---- meshes ---------------------------------------------------------------------
 {
   // package://testpkg/... against the URDF's folders, a relative OBJ,
-  // package://rospkg/... through ROS_PACKAGE_PATH, and missing / unreadable / DAE files.
+  // package://rospkg/... through ROS_PACKAGE_PATH, a COLLADA triangle (in cm,
+  // under a translated node), and missing / unreadable files.
   const pkg = path.join(work, 'meshes', 'testpkg');
   fs.mkdirSync(path.join(pkg, 'urdf'), { recursive: true });
   fs.mkdirSync(path.join(pkg, 'meshes'));
@@ -175,7 +176,27 @@ function statusesAgree(dir, page) {
   fs.writeFileSync(path.join(ros, 'foot.stl'), stl);
   fs.writeFileSync(path.join(pkg, 'urdf', 'lower.obj'), 'v 0 0 0\nv 0.1 0 0\nv 0.1 0.1 0\nv 0 0.1 0\nf 1 2 3 4\n');
   fs.writeFileSync(path.join(pkg, 'meshes', 'broken.stl'), 'solid nothing\nendsolid\n');
-  fs.writeFileSync(path.join(pkg, 'meshes', 'shape.dae'), '<COLLADA/>');
+  // COLLADA as ROS robots ship it: centimetres (<unit meter="0.01">), Z_UP,
+  // a node translated 5 cm up; the triangle spans 10 cm along x and y.
+  fs.writeFileSync(path.join(pkg, 'meshes', 'shape.dae'), `<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="tri-pos"><float_array id="tri-pos-array" count="9">0 0 0 10 0 0 0 10 0</float_array>
+        <technique_common><accessor source="#tri-pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+      <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="scene"><node id="n" name="n"><translate>0 0 5</translate><instance_geometry url="#tri"/></node></visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+`);
+  fs.writeFileSync(path.join(pkg, 'meshes', 'broken.dae'), '<COLLADA/>');
   let urdf = fs.readFileSync(path.join(repo, 'robots/models/paper_pendulum.urdf'), 'utf8');
   const mesh = (file, extra = '') => `<geometry><mesh filename="${file}"${extra}/></geometry>`;
   urdf = urdf.replace('<geometry><box size="0.08 0.08 0.4"/></geometry>', mesh('package://testpkg/meshes/upper.stl'));
@@ -184,7 +205,8 @@ function statusesAgree(dir, page) {
     (m, head, mid, tail) => `${head}<visual>${mid}${mesh('package://nowhere/foot.stl')}${tail}` +
       `<visual>${mesh('package://rospkg/meshes/foot.stl')}</visual>` +
       `<visual>${mesh('package://testpkg/meshes/broken.stl')}</visual>` +
-      `<visual>${mesh('package://testpkg/meshes/shape.dae')}</visual>`);
+      `<visual>${mesh('package://testpkg/meshes/shape.dae')}</visual>` +
+      `<visual>${mesh('package://testpkg/meshes/broken.dae')}</visual>`);
   const urdfPath = path.join(pkg, 'urdf', 'pendulum_meshes.urdf');
   fs.writeFileSync(urdfPath, urdf);
   const yaml = fs.readFileSync(path.join(repo, 'scenarios/pendulum_moving_floor_1dof.yaml'), 'utf8')
@@ -197,19 +219,31 @@ function statusesAgree(dir, page) {
   const warn = r.stderr.split('\n').filter((l) => l.startsWith('fulcrum: warning:'));
   T.check('meshes: exit 0 and one warning line for the meshes not drawn', r.status === 0 && warn.length === 1 &&
     /3 mesh visual\(s\) not drawn as meshes/.test(warn[0]) && /mesh 'package:\/\/nowhere\/foot\.stl' not found \(a box from its inertia\)/.test(warn[0]) &&
-    /broken\.stl': no triangles/.test(warn[0]) && /shape\.dae': only STL and OBJ meshes are read/.test(warn[0]), r.stderr.trim());
+    /broken\.stl': /.test(warn[0]) && /broken\.dae': /.test(warn[0]) && !/shape\.dae/.test(warn[0]), r.stderr.trim());
   const d = pageData(path.join(out, 'view.html'));
   const link = (n) => d.links.find((l) => l.name === n);
   const kinds = (n) => link(n).shapes.map((s) => s.kind + (s.fallback ? '(fallback)' : '')).join(',');
-  T.check('meshes: STL via the package folder, OBJ relative, STL via ROS_PACKAGE_PATH, boxes for the rest',
-    d.meshes.length === 3 && kinds('upper') === 'mesh' && kinds('lower') === 'mesh' &&
-    kinds('foot') === 'box(fallback),mesh,box(fallback),box(fallback)', `upper ${kinds('upper')}; lower ${kinds('lower')}; foot ${kinds('foot')}`);
-  const obj = d.meshes[link('lower').shapes[0].mesh];
+  T.check('meshes: STL via the package folder, OBJ relative, STL via ROS_PACKAGE_PATH, DAE, boxes for the rest',
+    d.meshes.length === 4 && kinds('upper') === 'mesh' && kinds('lower') === 'mesh' &&
+    kinds('foot') === 'box(fallback),mesh,box(fallback),mesh,box(fallback)', `upper ${kinds('upper')}; lower ${kinds('lower')}; foot ${kinds('foot')}`);
+  // The page's mesh encoding: Uint16 positions over the mesh's box (origin + k step), Uint16/Uint32 indices.
   const bytes = (b64) => { const b = Buffer.from(b64, 'base64'); return b.buffer.slice(b.byteOffset, b.byteOffset + b.length); };
-  const pos = new Float32Array(bytes(obj.positions));
-  const idx = new Uint32Array(bytes(obj.indices));
-  T.check('meshes: the OBJ quad as two triangles, scaled', idx.length === 6 && Math.abs(pos[3] - 0.05) < 1e-7 && Math.abs(pos[7] - 0.05) < 1e-7, `${idx.length} indices, x1 = ${pos[3]}`);
+  const decodeMesh = (m) => {
+    const q = new Uint16Array(bytes(m.positions));
+    const pos = Array.from(q, (k, i) => m.origin[i % 3] + k * m.step[i % 3]);
+    const idx = Array.from(m.index_bits === 16 ? new Uint16Array(bytes(m.indices)) : new Uint32Array(bytes(m.indices)));
+    return { pos, idx, verts: idx.map((i) => pos.slice(3 * i, 3 * i + 3)) };
+  };
+  const has = (verts, p) => verts.some((v) => Math.hypot(v[0] - p[0], v[1] - p[1], v[2] - p[2]) < 1e-5);
+  const obj = decodeMesh(d.meshes[link('lower').shapes[0].mesh]);
+  T.check('meshes: the OBJ quad as two triangles, scaled', obj.idx.length === 6 && has(obj.verts, [0.05, 0, 0]) && has(obj.verts, [0.05, 0.05, 0]) && has(obj.verts, [0, 0.05, 0]),
+    `${obj.idx.length} indices, vertices ${JSON.stringify(obj.pos.map((x) => +x.toFixed(5)))}`);
+  const dae = decodeMesh(d.meshes[link('foot').shapes[3].mesh]);
+  T.check('meshes: the COLLADA triangle in metres, its node transform applied, z not turned to y', dae.idx.length === 3 &&
+    has(dae.verts, [0, 0, 0.05]) && has(dae.verts, [0.1, 0, 0.05]) && has(dae.verts, [0, 0.1, 0.05]),
+    `vertices ${JSON.stringify(dae.pos.map((x) => +x.toFixed(5)))}`);
   T.check('meshes: the page lists every mesh warning', d.warnings.filter((w) => /mesh '/.test(w)).length === 3);
+  T.check('meshes: the page says how many triangles each mesh had and has', d.meshes.every((m) => m.triangles_read >= m.triangles && m.triangles > 0));
 }
 
 // ---- a scripted ground, and a URDF changed after the run ---------------------------

@@ -106,7 +106,8 @@ export function findChromium() {
 }
 
 // Starts chromium through puppeteer-core; null (with the reason) when it cannot start.
-export async function startBrowser() {
+// extra: more chromium flags (the no-WebGL check passes --disable-webgl --disable-3d-apis).
+export async function startBrowser(extra = []) {
   const exe = findChromium();
   if (!exe) return { browser: null, why: 'no chromium (looked for $CHROMIUM, else /usr/bin/chromium and /usr/bin/chromium-browser; scripts/setup.sh installs Debian\'s chromium)' };
   let puppeteer;
@@ -118,7 +119,7 @@ export async function startBrowser() {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'fulcrum-chromium-'));
   try {
     const browser = await puppeteer.launch({
-      executablePath: exe, headless: true, args: [...CHROMIUM_FLAGS, `--user-data-dir=${profile}`],
+      executablePath: exe, headless: true, args: [...CHROMIUM_FLAGS, ...extra, `--user-data-dir=${profile}`],
       defaultViewport: { width: 1200, height: 720, deviceScaleFactor: 1 }, timeout: 60000,
     });
     return { browser, profile };
@@ -137,6 +138,17 @@ const FEET = {
   icub: ['l_sole', 'r_sole'], nao: ['l_sole', 'r_sole'], solo12: ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT'],
   double_pendulum: null, panda: null,
 };
+// Under CI=true a test that cannot run is a failure, not a skip.
+export const IN_CI = process.env.CI === 'true';
+export function cannotRun(why) {
+  if (IN_CI) {
+    console.log(`FAIL: ${why} (CI=true: the test must run)`);
+    process.exit(1);
+  }
+  console.log(`SKIP: ${why}`);
+  process.exit(77);
+}
+
 export function sharedRobotScenarios(shared, work) {
   const out = [];
   for (const robot of fs.readdirSync(shared).filter((x) => fs.statSync(path.join(shared, x)).isDirectory()).sort()) {

@@ -42,7 +42,7 @@ from ._fulcrum import (  # noqa: F401  (re-exports)
     load_urdf,
     rnea,
 )
-from ._fulcrum import _run_scenario, _sweep_info, _sweep_rows
+from ._fulcrum import _run_scenario, _sweep_info, _sweep_rows, _view
 
 __all__ = [
     "Data",
@@ -58,6 +58,7 @@ __all__ = [
     "rnea",
     "run_scenario",
     "sweep",
+    "view",
 ]
 
 
@@ -81,6 +82,28 @@ def run_scenario(path, out_dir, duration=None):
 
 
 # ---- sweeps (docs/sweeps.md) -------------------------------------------------
+
+
+def view(run_dir, out_html=None, fps=60.0, signals=None, viewer_dir=None):
+    """Writes the replay page of a run as `fulcrum view RUN_DIR --out OUT_HTML` does.
+
+    RUN_DIR is a `fulcrum run` output folder (or a .flog); OUT_HTML defaults to
+    RUN_DIR/view.html. `signals`: signal names to plot (a list or a
+    comma-separated string) instead of the default plots; `viewer_dir`: the
+    folder with the page's src/ and node_modules/ (default $FULCRUM_VIEWER_DIR,
+    else the installed share/fulcrum/viewer). Each warning of the CLI is a
+    UserWarning. The contact points' statuses are estimated from the logged
+    counts (the CLI replays the run for them; docs/viewer.md). Returns the path
+    written. A bad folder, log or file raises fulcrum.Error with the CLI's
+    message; a bad fps or signal list raises ValueError.
+    """
+    if signals is not None and not isinstance(signals, str):
+        signals = ",".join(signals)
+    path, _bytes, _frames, warnings = _view(_os.fspath(run_dir), "" if out_html is None else _os.fspath(out_html),
+                                            float(fps), signals or "", "" if viewer_dir is None else _os.fspath(viewer_dir))
+    for w in warnings:
+        _warnings.warn(w, UserWarning, stacklevel=2)
+    return path
 
 
 def _sweep_source(spec_or_path):

@@ -30,6 +30,7 @@
 #include "fulcrum/scenario/sweep.h"
 #include "fulcrum/sim/world.h"
 #include "fulcrum/version.h"
+#include "fulcrum/view/view.h"
 
 namespace py = pybind11;
 using fulcrum::Data;
@@ -578,4 +579,26 @@ PYBIND11_MODULE(_fulcrum, m) {
       },
       py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("indices"), py::arg("jobs") = 0,
       py::arg("check") = true);
+
+  // fulcrum.view (docs/viewer.md): the page of a run, as `fulcrum view` writes it.
+  m.def(
+      "_view",
+      [](const std::string& run, const std::string& out, double fps, const std::string& signals, const std::string& viewer_dir) {
+        fulcrum::view::ViewOptions o;
+        o.run = run;
+        o.out = out;
+        o.fps = fps;
+        o.signals = signals;
+        o.viewer_dir = viewer_dir;
+        fulcrum::view::ViewResult r;
+        try {
+          py::gil_scoped_release release;
+          r = fulcrum::view::writeView(o);
+        } catch (const fulcrum::view::ViewError& e) {
+          if (e.kind() == fulcrum::view::ViewError::Kind::Usage) throw py::value_error(e.what());
+          throw;
+        }
+        return py::make_tuple(r.path, r.bytes, r.frames, r.warnings);
+      },
+      py::arg("run"), py::arg("out"), py::arg("fps"), py::arg("signals"), py::arg("viewer_dir"));
 }
