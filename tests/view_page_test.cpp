@@ -82,6 +82,17 @@ fs::path runFall(const std::string& name, const fs::path& urdf, const std::strin
   return dir / "run";
 }
 
+// The kick scenario, shortened.
+fs::path runKick(const std::string& name, double duration) {
+  fulcrum::scenario::ScenarioSpec spec = fulcrum::scenario::loadScenario(FULCRUM_SOURCE_DIR "/scenarios/humanoid_kick.yaml");
+  fulcrum::scenario::setDuration(spec, duration);
+  fulcrum::scenario::RunOptions opt;
+  opt.out_dir = (scratch(name) / "run").string();
+  opt.quiet = true;
+  fulcrum::scenario::runScenario(spec, opt);
+  return opt.out_dir;
+}
+
 // The distinct mesh files of the URDF's <visual> elements (read here with a
 // regular expression, not by the loader under test), by file name.
 std::set<std::string> visualMeshFiles(const fs::path& urdf) {
@@ -146,9 +157,7 @@ TEST(ViewPage, H1PageHasEveryMeshWithinItsSize) {
 // page, with a warning naming the file and both run hashes.
 TEST(ViewPage, RefusesAnotherRunsSummaryAndSignals) {
   REQUIRE_PRESENT(fs::path(viewerDir()) / "node_modules/three/build/three.core.js", "npm ci in viewer/");
-  const fs::path urdf = fs::path(FULCRUM_SOURCE_DIR) / "robots/models/humanoid26.urdf";
-  const fs::path a = runFall("hash_a", urdf, "l_sole", "r_sole", 0.2);
-  const fs::path b = runFall("hash_b", urdf, "l_sole", "r_sole", 0.3);
+  const fs::path a = runKick("hash_a", 0.2), b = runKick("hash_b", 0.3);
   fulcrum::view::ViewOptions opt;
   opt.viewer_dir = viewerDir();
   // Its own files: the summary and the CSV plots are in the page.

@@ -80,17 +80,23 @@ Mesh decimate(const Mesh& m, int cells) {
     for (int c = 0; c < 3; ++c) sum[3 * k + c] += m.positions[3 * order[i] + c];
     ++count[k];
   }
-  // Triangles between three different clusters, each once (rotated so that
-  // the smallest index comes first: the winding is kept).
-  std::vector<std::array<std::uint32_t, 3>> tris;
+  // Triangles between three different clusters, each set of three corners
+  // once: the two faces of a wall thinner than a cell fall onto the same
+  // corners, and drawing both would flicker (the page draws both sides).
+  // Rotated so that the smallest index comes first, the winding is kept.
+  std::vector<std::pair<std::array<std::uint32_t, 3>, std::array<std::uint32_t, 3>>> keyed;  // (sorted corners, triangle)
   for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
     std::array<std::uint32_t, 3> c = {cluster[m.indices[t]], cluster[m.indices[t + 1]], cluster[m.indices[t + 2]]};
     if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
     std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
-    tris.push_back(c);
+    std::array<std::uint32_t, 3> key = c;
+    std::sort(key.begin(), key.end());
+    keyed.emplace_back(key, c);
   }
-  std::sort(tris.begin(), tris.end());
-  tris.erase(std::unique(tris.begin(), tris.end()), tris.end());
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  for (std::size_t i = 0; i < keyed.size(); ++i)
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) tris.push_back(keyed[i].second);
   if (tris.empty()) return m;  // smaller than a cell: as read
   // Only the clusters that triangles use, renumbered in order.
   std::vector<std::int64_t> renum(count.size(), -1);

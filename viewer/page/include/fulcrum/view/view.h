@@ -65,6 +65,6 @@ std::string defaultViewerDir();
 
 // Meshes are decimated by vertex clustering on a grid of this many cells along
 // the mesh's longest side (docs/viewer.md, "Meshes").
-inline constexpr int kMeshGridCells = 64;
+inline constexpr int kMeshGridCells = 128;
 
 }  // namespace fulcrum::view
