@@ -156,6 +156,35 @@ function statusesAgree(dir, page) {
     d ? `${d.records} records, error: ${d.error}` : r.stderr.trim());
 }
 
+// ---- summary.json and signals.csv of another run ---------------------------------
+{
+  // The kick's 0.5 s run (above) and a 0.3 s run: the 0.5 s run's files beside
+  // the 0.3 s log are another run's. The page leaves them out, and says so.
+  const other = path.join(work, 'other_run');
+  mustRun(fulcrum, ['run', path.join(repo, 'scenarios/humanoid_kick.yaml'), '--out', other, '--duration', '0.3', '--quiet']);
+  const own = JSON.parse(fs.readFileSync(path.join(other, 'summary.json'), 'utf8')).run_hash;
+  const theirs = JSON.parse(fs.readFileSync(path.join(kick, 'summary.json'), 'utf8')).run_hash;
+  fs.copyFileSync(path.join(kick, 'summary.json'), path.join(other, 'summary.json'));
+  fs.copyFileSync(path.join(kick, 'signals.csv'), path.join(other, 'signals.csv'));
+  const r = run(fulcrum, ['view', other]);
+  const warn = r.stderr.split('\n').filter((l) => l.startsWith('fulcrum: warning:'));
+  const hashWarn = warn.filter((l) => l.includes(`summary.json: run_hash ${theirs} is not the log's`) && l.includes(own) &&
+    l.includes('summary.json and signals.csv left out of the page'));
+  const d = pageData(path.join(other, 'view.html'));
+  T.check('another run\'s summary.json and signals.csv: exit 0, one warning naming both run hashes', r.status === 0 && own !== theirs && hashWarn.length === 1,
+    r.stderr.trim());
+  T.check('another run\'s summary.json and signals.csv: left out of the page, the plots from the log',
+    d.summary === null && d.plots.length > 0 && d.plots.every((p) => /\(log\)/.test(p.title)) && d.warnings.some((w) => w.includes(`run_hash ${theirs}`)),
+    d.plots.map((p) => p.title).join('; '));
+  // Without summary.json: a signals.csv running past the log's end.
+  fs.rmSync(path.join(other, 'summary.json'));
+  const r2 = run(fulcrum, ['view', other]);
+  const d2 = pageData(path.join(other, 'view.html'));
+  T.check('a signals.csv longer than the log: one warning, left out', r2.status === 0 &&
+    r2.stderr.split('\n').filter((l) => /signals\.csv: its rows \(t [-0-9.e]+ to 0\.49[0-9]*\) are not the log's run \(t [-0-9.e]+ to 0\.3\)/.test(l)).length === 1 &&
+    d2.plots.every((p) => /\(log\)/.test(p.title)), r2.stderr.trim());
+}
+
 // ---- meshes ---------------------------------------------------------------------
 {
   // package://testpkg/... against the URDF's folders, a relative OBJ,
