@@ -17,6 +17,8 @@ DEMO_PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev liburdfdom-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   python3-matplotlib
+  # fulcrum view's meshes (STL, OBJ, COLLADA): libfulcrum_view reads them with assimp.
+  libassimp-dev
 )
 PACKAGES=(
   "${DEMO_PACKAGES[@]}"
