@@ -41,8 +41,9 @@ class WholeBody : public sim::Controller {
     t_.write(s.t, c);
     b_.update(s, c);
   }
-  void saveState(std::vector<double>& out) const override { b_.saveState(out); }
-  void restoreState(const std::vector<double>& in) override { b_.restoreState(in); }
+  std::size_t stateSize() const override { return b_.stateSize(); }
+  void saveState(double* out) const override { b_.saveState(out); }
+  void restoreState(const double* in) override { b_.restoreState(in); }
 
  private:
   BalanceController& b_;

@@ -124,7 +124,9 @@ TEST(EngineChecks, SingularArticulatedInertiaIsReportedWithTheJoint) {
 TEST(EngineChecks, TheWorldReportsASingularModelAsAStatus) {
   sim::World w(coaxialMassless(), std::make_shared<sim::StaticGround>(), {}, {}, sim::WorldConfig{});
   w.reset(VecX::Zero(2), VecX::Zero(2));
+  const std::uint64_t h0 = w.stateHash();
   EXPECT_EQ(w.step(), sim::StepStatus::Diverged);
+  EXPECT_EQ(w.stateHash(), h0);
   EXPECT_NE(w.lastError().find("simulation failed at step 1"), std::string::npos) << w.lastError();
   EXPECT_NE(w.lastError().find("joint 'inner' is singular"), std::string::npos) << w.lastError();
   EXPECT_EQ(w.state().step, 0);

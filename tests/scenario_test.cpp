@@ -557,3 +557,185 @@ TEST(ScenarioRun, SlowMovingFloorTwoDofRealisesTheTorqueOneDofLifts) {
   EXPECT_GT(s1["foot_lift_time_s"].get<double>(), 0.0);
   EXPECT_LT(s2["zmp_max_offset_m"].get<double>(), s1["zmp_max_offset_m"].get<double>());
 }
+
+// ---- The flat state is the whole state: branching, pushes, divergence ----------
+
+namespace branch {
+using fulcrum::scenario::Runner;
+std::vector<double> flat(const fulcrum::sim::World& w) {
+  std::vector<double> x(w.stateSize());
+  w.getState(x.data());
+  return x;
+}
+Runner pushRunner() { return Runner(fulcrum::scenario::loadScenario(kScenarios + "humanoid_push_one_leg.yaml")); }
+constexpr long kIntoPush = 4002;  // the push starts at t = 1 s = step 4000
+void stepTo(Runner& r, long step) {
+  while (r.world().state().step < step) ASSERT_EQ(r.step(), fulcrum::sim::StepStatus::Ok);
+}
+// The hash after set_state(x) and 200 steps: the reference every branch must give.
+std::uint64_t reference(const std::vector<double>& x) {
+  Runner r = pushRunner();
+  stepTo(r, kIntoPush);
+  EXPECT_TRUE(r.world().setState(x.data(), x.size()));
+  for (int k = 0; k < 200; ++k) EXPECT_EQ(r.step(), fulcrum::sim::StepStatus::Ok);
+  return r.world().stateHash();
+}
+}  // namespace branch
+
+// After setState / restore / reset the future depends only on the state and the
+// inputs from then on: a push pending from a step1() (the scenario's push,
+// applied by step1) is dropped, not applied a second time.
+TEST(ScenarioBranch, SetStateRestoreAndResetDropThePendingPush) {
+  using namespace branch;
+  Runner a = pushRunner();
+  stepTo(a, kIntoPush);
+  const std::vector<double> x = flat(a.world());
+  const fulcrum::sim::SimState ck = a.world().save();
+  const std::uint64_t ref = reference(x);
+
+  // Mid-split: step1 applied the push, then the state is set back.
+  a.step1();
+  ASSERT_TRUE(a.world().setState(x.data(), x.size()));
+  EXPECT_FALSE(a.world().step1Pending());
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(a.step(), fulcrum::sim::StepStatus::Ok);
+  EXPECT_EQ(a.world().stateHash(), ref) << "setState after step1";
+
+  // The same through restore().
+  Runner b = pushRunner();
+  stepTo(b, kIntoPush);
+  b.step1();
+  b.world().restore(ck);
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(b.step(), fulcrum::sim::StepStatus::Ok);
+  EXPECT_EQ(b.world().stateHash(), ref) << "restore after step1";
+
+  // An embedder's wrench pending when the state is set is dropped as well.
+  Runner c = pushRunner();
+  stepTo(c, kIntoPush);
+  c.world().applyExternalWrench(1, fulcrum::Force(fulcrum::Vec3::Zero(), fulcrum::Vec3(0, 40, 0)));
+  ASSERT_TRUE(c.world().setState(x.data(), x.size()));
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(c.step(), fulcrum::sim::StepStatus::Ok);
+  EXPECT_EQ(c.world().stateHash(), ref) << "setState after applyExternalWrench";
+
+  // reset() in the middle of a split step: the run from the start is a fresh one's.
+  Runner d = pushRunner(), fresh = pushRunner();
+  stepTo(d, kIntoPush);
+  d.step1();
+  d.reset();
+  stepTo(d, kIntoPush + 200);
+  stepTo(fresh, kIntoPush + 200);
+  EXPECT_EQ(d.world().stateHash(), fresh.world().stateHash()) << "reset after step1";
+}
+
+// A diverged step changes nothing of the state (flat state and hash, with the
+// balance controller, held sensors and contact anchors), and setState after it
+// gives the same future as a fresh branch.
+TEST(ScenarioBranch, ADivergedStepIsSideEffectFree) {
+  using namespace branch;
+  Runner a = pushRunner();
+  stepTo(a, kIntoPush + 2);  // a step that starts with a controller update
+  ASSERT_TRUE(a.world().controlDue());
+  const std::vector<double> x = flat(a.world());
+  const std::uint64_t h = a.world().stateHash();
+  a.world().applyExternalWrench(1, fulcrum::Force(fulcrum::Vec3::Zero(), fulcrum::Vec3(1e9, 0, 0)));
+  ASSERT_EQ(a.step(), fulcrum::sim::StepStatus::Diverged);
+  EXPECT_EQ(a.world().stateHash(), h);
+  EXPECT_EQ(flat(a.world()), x);  // every entry bit for bit: anchors, statuses, sensors, noise, controller, commands
+  // Split: step1, commands written, step2 diverges: all undone too.
+  a.step1();
+  a.world().commands().value[0] += 0.5;
+  ASSERT_EQ(a.step2(), fulcrum::sim::StepStatus::Diverged);  // the 1e9 N wrench is still pending
+  EXPECT_EQ(a.world().stateHash(), h);
+  EXPECT_EQ(flat(a.world()), x);
+  // Then branch from x: the dropped wrench does not come back.
+  Runner b = pushRunner();
+  stepTo(b, kIntoPush + 2);
+  ASSERT_TRUE(b.world().setState(x.data(), x.size()));
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(b.step(), fulcrum::sim::StepStatus::Ok);
+  ASSERT_TRUE(a.world().setState(x.data(), x.size()));
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(a.step(), fulcrum::sim::StepStatus::Ok);
+  EXPECT_EQ(a.world().stateHash(), b.world().stateHash());
+}
+
+// physics.gravity: the model's gravity, validated, recorded in the log header.
+TEST(ScenarioGravity, KeySetsTheModelGravityAndIsValidated) {
+  namespace sc = fulcrum::scenario;
+  const std::string base = "robot: {urdf: " + std::string(FULCRUM_SOURCE_DIR) +
+                           "/tests/data/cli/pendulum.urdf, floating: false}\nphysics: {duration: 0.01";
+  {
+    sc::Runner r(sc::parseScenarioText(base + "}\n", "g.yaml", "."));
+    EXPECT_EQ(r.world().model().gravity, fulcrum::Vec3(0, 0, -9.81));
+  }
+  sc::Runner r(sc::parseScenarioText(base + ", gravity: [0.5, 0, -1.62]}\n", "g.yaml", "."));
+  EXPECT_EQ(r.world().model().gravity, fulcrum::Vec3(0.5, 0, -1.62));
+  const nlohmann::json h = nlohmann::json::parse(r.logHeader());
+  EXPECT_EQ(h["gravity"], nlohmann::json::parse("[0.5, 0.0, -1.62]"));
+  // The replay runner takes the recorded gravity.
+  EXPECT_EQ(sc::makeReplayRunner(r.logHeader(), "g.flog")->world().model().gravity, fulcrum::Vec3(0.5, 0, -1.62));
+  auto error = [&](const std::string& g) {
+    try {
+      sc::parseScenarioText(base + ", gravity: " + g + "}\n", "g.yaml", ".");
+    } catch (const sc::ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("[0, -9.81]").find("g.yaml: physics.gravity: expected a list of 3 numbers"), std::string::npos) << error("[0, -9.81]");
+  EXPECT_NE(error("[0, 0, .nan]").find("physics.gravity[2]: expected a finite number"), std::string::npos) << error("[0, 0, .nan]");
+  EXPECT_NE(error("[0, 0, -2000]").find("physics.gravity: expected |g| <= 1000 m/s^2, got |g| = 2000"), std::string::npos)
+      << error("[0, 0, -2000]");
+}
+
+// A pendulum released from the same angle swings with period ~ sqrt(l / g):
+// the World uses the scenario's gravity (a quarter of it: twice the period).
+TEST(ScenarioGravity, TheWorldFallsWithTheScenarioGravity) {
+  namespace sc = fulcrum::scenario;
+  auto fall = [](const std::string& g) {
+    sc::Runner r(sc::parseScenarioText("robot: {urdf: " + std::string(FULCRUM_SOURCE_DIR) +
+                                           "/tests/data/cli/pendulum.urdf, floating: false}\nphysics: {duration: 0.1" + g + "}\n",
+                                       "g.yaml", "."));
+    fulcrum::VecX q = r.world().model().neutral(), v = fulcrum::VecX::Zero(r.world().model().nv);
+    q[0] = 0.1;
+    r.world().reset(q, v);
+    for (int k = 0; k < 400; ++k) EXPECT_EQ(r.world().step(), fulcrum::sim::StepStatus::Ok);
+    return r.world().state().v[0];
+  };
+  const double v1 = fall(""), v4 = fall(", gravity: [0, 0, -2.4525]");
+  ASSERT_NE(v1, 0.0);
+  // Small swing at time t << period: v ~ -(g/l) theta0 t, so a quarter of g gives
+  // about a quarter of the rate (to the nonlinearity's few per cent).
+  EXPECT_NEAR(v4 / v1, 0.25, 0.03);
+}
+
+// initial.settle on a tilted static ground: the sole starts at the ground's
+// static depth M (-g . n) / (N k), so the normal springs barely move at the start.
+TEST(ScenarioSettle, SettleOnATiltedGroundStartsAtTheStaticDepth) {
+  namespace sc = fulcrum::scenario;
+  // free_body.urdf: 2 kg, CoM at (0.1, -0.05, 0.2); a 3 x 3 sole centred under it,
+  // on a static ground tilted 20 deg about y, the body tilted with it (mu 0.8 holds it).
+  const std::string text = "robot: {urdf: " + std::string(FULCRUM_SOURCE_DIR) + "/tests/data/cli/free_body.urdf}\n"
+                           "physics: {duration: 0.2}\n"
+                           "ground: {kind: static, pose: {rpy_deg: [0, 20, 0]}}\n"
+                           "contact: {soles: [{name: s, frame: body, placement: {position: [0.1, -0.05, 0]}, length: 0.2, "
+                           "width: 0.1, grid: [3, 3]}]}\n"
+                           "initial: {base: {rpy_deg: [0, 20, 0]}, settle: true}\n";
+  sc::Runner r(sc::parseScenarioText(text, "tilted.yaml", "."));
+  const fulcrum::Vec3 n = fulcrum::sim::rpyToMatrix(fulcrum::Vec3(0, 20, 0) * M_PI / 180.0).col(2);
+  const fulcrum::Vec3 c_body(0.1, -0.05, 0.0);  // the sole centre: its height along n is the mean depth
+  auto com = [&]() {
+    const fulcrum::VecX& q = r.world().state().q;
+    return fulcrum::Vec3(q.head<3>() + fulcrum::Quat(q[3], q[4], q[5], q[6]).toRotationMatrix() * c_body);
+  };
+  const double z0 = com().dot(n);
+  const double depth = 2.0 * 9.81 * std::cos(20 * M_PI / 180.0) / (9 * 2.0e4);
+  double worst = 0.0;
+  for (int k = 0; k < 800; ++k) {  // 0.2 s
+    ASSERT_EQ(r.step(), fulcrum::sim::StepStatus::Ok);
+    worst = std::max(worst, std::abs(com().dot(n) - z0));
+  }
+  std::printf("settle on a 20 deg ground: static depth %.4g m, initial depth %.4g m, largest motion of the sole "
+              "centre along the normal in 0.2 s: %.3g m\n",
+              depth, -z0, worst);
+  EXPECT_NEAR(-z0, depth, 1e-9 * depth);
+  // The old settle (M g / (N k), no cos) started 6.6 um (6.4 % of the depth) too deep.
+  EXPECT_LT(worst, 0.01 * depth);
+}

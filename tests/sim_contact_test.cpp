@@ -161,8 +161,11 @@ void checkEquilibrium(const EquilibriumCase& c) {
   const Vec3 pierce = cb - (cb.z() / u.z()) * u;
   EXPECT_NEAR(ft.zmp_sole.x(), pierce.x(), 1e-7);
   EXPECT_NEAR(ft.zmp_sole.y(), pierce.y(), 1e-7);
-  EXPECT_NEAR(sw.cop_world.x(), com.x(), 1e-7);
-  EXPECT_NEAR(sw.cop_world.y(), com.y(), 1e-7);
+  // The centre of the normal forces alone: the stuck anchors keep a small
+  // self-equilibrated tangential pre-stress from the settling, whose moment on
+  // the tilted sole moves it by up to 1.9e-7 m (3 x 3, 5 kg) from the ZMP above.
+  EXPECT_NEAR(sw.cop_world.x(), com.x(), 5e-7);
+  EXPECT_NEAR(sw.cop_world.y(), com.y(), 5e-7);
 
   std::printf("equilibrium %dx%d, CoM (%.3f, %.3f), %.0f kg: |F_n - W|/W = %.2e, mean depth %.6g m (W/(N k) = %.6g), "
               "|ZMP - CoM projection| = %.2e m, tilt (%.4g, %.4g) mrad\n",
@@ -390,6 +393,97 @@ TEST(SimContact, InclineSlidesAboveFrictionAngle) {
     EXPECT_NEAR(x[2], a_expected, 0.005 * a_expected);
     EXPECT_EQ(r.status_end, FootContact::Sliding);
     EXPECT_GT(r.sdot_end, 0.0);
+  }
+}
+
+// The friction element never adds energy.
+// ----------------------------------------------------------------------------
+
+// Mechanical energy of the box on a static incline: kinetic + gravity + the
+// normal springs (k d^2 / 2 for the points below the ground) + the anchor springs
+// (k_t |p_t - a|^2 / 2 for the points in contact, with the stored anchors).
+double inclineEnergy(const World& w, const Model& model, Data& d, const Transform& XG, const sim::SoleSpec& sole) {
+  const VecX& q = w.state().q;
+  const VecX& v = w.state().v;
+  double e = kineticEnergy(model, d, q, v) + potentialEnergy(model, d, q);
+  const Mat3 R = baseRotation(q);
+  const auto pts = gridPoints(sole.nx, sole.ny, sole.length, sole.width);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec3 pG = XG.actInvPoint(q.head<3>() + R * pts[i]);
+    const sim::ContactPointState& st = w.state().contact[i];
+    if (pG.z() < 0.0) e += 0.5 * sole.params.stiffness * pG.z() * pG.z();
+    if (pG.z() < 0.0 && st.status != sim::PointContact::Lifted)
+      e += 0.5 * sole.params.tangential_stiffness * (pG.head<2>() - st.anchor.head<2>()).squaredNorm();
+  }
+  return e;
+}
+
+struct EnergyRun {
+  double worst_rise = 0.0;       // largest E(n+1) - E(n) over the run [J]
+  double worst_slip_rise = -1e300;  // the same over the steps with a stick -> slip transition
+  int transitions = 0;           // steps on which some point went from Touching to Sliding
+  double s_end = 0.0;            // displacement along the slope [m]
+};
+
+EnergyRun runInclineEnergy(double theta_deg, double seconds) {
+  BoxSpec bs;
+  const Model model = floatingBox(bs);
+  Data d(model);
+  sim::ContactParams cp;
+  cp.friction = 0.5;
+  const sim::SoleSpec sole = boxSole(2, 2, cp);
+  const double theta = theta_deg * M_PI / 180.0;
+  const Mat3 RG = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix();
+  const Transform XG(RG, Vec3::Zero());
+  World w(model, std::make_shared<sim::StaticGround>(XG), {sole}, {}, WorldConfig{});
+  const double d0 = bs.m * g0 * std::cos(theta) / (4 * cp.stiffness);
+  w.reset(floatingQ(XG.actPoint(Vec3(0, 0, -d0)), RG), VecX::Zero(6));
+  EnergyRun r;
+  double e = inclineEnergy(w, model, d, XG, sole);
+  std::vector<sim::PointContact> before(4);
+  const int steps = static_cast<int>(seconds / w.config().dt);
+  for (int i = 0; i < steps; ++i) {
+    for (int k = 0; k < 4; ++k) before[k] = w.state().contact[k].status;
+    w.stepOrThrow();
+    const double e1 = inclineEnergy(w, model, d, XG, sole);
+    bool slip = false;
+    for (int k = 0; k < 4; ++k)
+      slip = slip || (before[k] == sim::PointContact::Touching && w.state().contact[k].status == sim::PointContact::Sliding);
+    r.worst_rise = std::max(r.worst_rise, e1 - e);
+    if (slip) {
+      ++r.transitions;
+      r.worst_slip_rise = std::max(r.worst_slip_rise, e1 - e);
+    }
+    e = e1;
+  }
+  r.s_end = XG.actInvPoint(w.state().q.head<3>()).x();
+  return r;
+}
+
+// At 23.6 deg (below atan 0.5 = 26.57 deg) the slab sticks and ends at the
+// anchor springs' own static deflection m g sin(theta) / (N k_t): the element
+// moved its anchors against the slip before (6.6 % short in the run,
+// 1.3 % here).
+TEST(SimContact, FrictionElementEndsAtTheStaticDeflection) {
+  const EnergyRun r = runInclineEnergy(23.6, 1.0);
+  const double defl = 2.0 * g0 * std::sin(23.6 * M_PI / 180.0) / (4 * 2.0e4);
+  std::printf("23.6 deg: displacement %.6g m, m g sin / (N k_t) = %.6g m (%.3g %%), largest energy rise per step %.3g J\n",
+              r.s_end, defl, 100 * (r.s_end / defl - 1), r.worst_rise);
+  EXPECT_NEAR(r.s_end, defl, 1e-3 * defl);
+}
+
+// A stick -> slip transition (a slab released at rest on 29.6 deg, above the
+// friction angle: its anchors load up, then slip): the mechanical energy never
+// rises across a step, at the transitions or elsewhere.
+TEST(SimContact, FrictionElementNeverAddsEnergy) {
+  for (double deg : {23.6, 29.6, 36.6}) {
+    SCOPED_TRACE("theta = " + std::to_string(deg) + " deg");
+    const EnergyRun r = runInclineEnergy(deg, 0.5);
+    std::printf("%.1f deg: %d stick -> slip steps, largest energy rise over them %.3g J, over the run %.3g J\n", deg,
+                r.transitions, r.worst_slip_rise, r.worst_rise);
+    if (deg > 26.57) EXPECT_GT(r.transitions, 0);
+    EXPECT_LE(r.worst_slip_rise, 1e-12);
+    EXPECT_LE(r.worst_rise, 1e-12);
   }
 }
 
@@ -730,8 +824,12 @@ TEST(SimContact, CheckpointRestoreIsBitIdentical) {
 void expectDivergence(World& w, const std::string& what) {
   SCOPED_TRACE(what);
   long last_good = -1;
+  std::uint64_t last_hash = w.stateHash();
+  std::vector<double> last_state(w.stateSize()), now(w.stateSize());
   try {
     for (int i = 0; i < 200000; ++i) {
+      last_hash = w.stateHash();
+      w.getState(last_state.data());
       w.stepOrThrow();
       last_good = w.state().step;
     }
@@ -741,6 +839,10 @@ void expectDivergence(World& w, const std::string& what) {
     std::printf("%s: %s\n", what.c_str(), msg.c_str());
     EXPECT_EQ(e.step, w.state().step + 1);
     EXPECT_EQ(w.state().step, std::max(last_good, 0L));
+    // The whole state is the last good step's: hash and every flat-state entry.
+    EXPECT_EQ(w.stateHash(), last_hash);
+    w.getState(now.data());
+    EXPECT_EQ(now, last_state);
     EXPECT_NE(msg.find("step " + std::to_string(e.step)), std::string::npos) << msg;
     EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
     EXPECT_NEAR(e.time, (w.state().step + 1) * w.config().dt, 1e-12);

@@ -28,10 +28,14 @@ sim::World makeWorld(std::uint64_t noise_seed = 0) {
 class FilterController : public Controller {
  public:
   void update(const SensorReadings& s, Commands& c) override { c.value[0] = law(s.q[0], s.t); }
-  void saveState(std::vector<double>& out) const override { out.assign({filt_, static_cast<double>(n_)}); }
-  void restoreState(const std::vector<double>& in) override {
-    filt_ = in.at(0);
-    n_ = static_cast<long>(in.at(1));
+  std::size_t stateSize() const override { return 2; }
+  void saveState(double* out) const override {
+    out[0] = filt_;
+    out[1] = static_cast<double>(n_);
+  }
+  void restoreState(const double* in) override {
+    filt_ = in[0];
+    n_ = static_cast<long>(in[1]);
   }
   // The same law, for an embedder's loop.
   double law(double q, double t) {
@@ -172,19 +176,105 @@ TEST(WorldApi, RestoreValidatesTheState) {
   EXPECT_NE(invalidArgument([&] { w.restore(s); }).find("v has size 3"), std::string::npos) << invalidArgument([&] { w.restore(s); });
 }
 
+std::vector<double> flatState(const sim::World& w) {
+  std::vector<double> x(w.stateSize());
+  w.getState(x.data());
+  return x;
+}
+
 TEST(WorldApi, DivergenceIsAStatusAndKeepsTheLastGoodState) {
-  sim::World w = makeWorld();
-  VecX q = w.model().neutral(), v = VecX::Zero(w.model().nv);
-  q[2] = 0.5;
+  // Sensor noise and a stateful controller, the sole touching down on the
+  // diverging step: step1 sets anchors and statuses, reads (noisy) sensors, the
+  // controller updates; all of it must be undone.
+  sim::World w = makeWorld(7);
+  FilterController c;
+  w.setController(&c);
+  VecX q = w.state().q, v = VecX::Zero(w.model().nv);
   v[6] = 2.0e3;  // the ankle far above the divergence guard's velocity
   w.reset(q, v);
-  const VecX q0 = w.state().q;
+  const std::vector<double> x0 = flatState(w);
+  const std::uint64_t h0 = w.stateHash();
   EXPECT_EQ(w.step(), sim::StepStatus::Diverged);
   EXPECT_NE(w.lastError().find("diverged at step 1"), std::string::npos) << w.lastError();
   EXPECT_NE(w.lastError().find("joint 'ankle'"), std::string::npos) << w.lastError();
-  EXPECT_EQ(w.state().q, q0);
+  EXPECT_EQ(w.stateHash(), h0);
+  EXPECT_EQ(flatState(w), x0);  // held sensors too (not in the hash)
   EXPECT_EQ(w.state().step, 0);
   EXPECT_THROW(w.stepOrThrow(), sim::SimulationError);
+  EXPECT_EQ(w.stateHash(), h0);
+  // The split: commands written between step1 and step2 are undone as well.
+  w.setController(nullptr);
+  w.step1();
+  ASSERT_TRUE(w.setCommand(0, 0.3));
+  EXPECT_EQ(w.step2(), sim::StepStatus::Diverged);
+  w.setController(&c);
+  EXPECT_EQ(w.stateHash(), h0);
+  EXPECT_EQ(flatState(w), x0);
+}
+
+// A pending wrench (applied, or left by a diverged step) does not survive
+// reset, restore or setState: the future depends on the state alone.
+TEST(WorldApi, PendingWrenchIsDroppedByResetRestoreAndSetState) {
+  const Force push(Vec3::Zero(), Vec3(30.0, 0.0, 0.0));
+  auto run = [](sim::World& w, int n) {
+    for (int k = 0; k < n; ++k) EXPECT_EQ(w.step(), sim::StepStatus::Ok);
+    return w.stateHash();
+  };
+  sim::World ref = makeWorld(3);
+  run(ref, 100);
+  const std::vector<double> x = flatState(ref);
+  const sim::SimState ck = ref.save();
+  const std::uint64_t h_ref = run(ref, 300);
+
+  sim::World a = makeWorld(3);
+  run(a, 100);
+  a.applyExternalWrench(1, push);
+  a.step1();
+  ASSERT_TRUE(a.setState(x.data(), x.size()));
+  EXPECT_EQ(run(a, 300), h_ref) << "setState";
+
+  sim::World b = makeWorld(3);
+  run(b, 100);
+  b.applyExternalWrench(1, push);
+  b.restore(ck);
+  EXPECT_EQ(run(b, 300), h_ref) << "restore";
+
+  // After a diverged step (its 1e9 N wrench stays pending), setState drops it.
+  sim::World c = makeWorld(3);
+  run(c, 100);
+  c.applyExternalWrench(1, Force(Vec3::Zero(), Vec3(1e9, 0.0, 0.0)));
+  ASSERT_EQ(c.step(), sim::StepStatus::Diverged);
+  ASSERT_TRUE(c.setState(x.data(), x.size()));
+  EXPECT_EQ(run(c, 300), h_ref) << "setState after a diverged step";
+
+  sim::World d = makeWorld(3), fresh = makeWorld(3);
+  const VecX q0 = d.state().q, v0 = d.state().v;
+  run(d, 50);
+  d.applyExternalWrench(1, push);
+  d.reset(q0, v0);
+  fresh.reset(q0, v0);
+  EXPECT_EQ(run(d, 300), run(fresh, 300)) << "reset";
+}
+
+// stateSize, getState and stateHash are const and allocation-free, with a controller.
+TEST(WorldApi, ConstQueriesDoNotAllocate) {
+  sim::World w = makeWorld(7);
+  FilterController c;
+  w.setController(&c);
+  for (int k = 0; k < 10; ++k) ASSERT_EQ(w.step(), sim::StepStatus::Ok);
+  std::vector<double> x(w.stateSize());
+  const sim::World& cw = w;
+  std::uint64_t h = 0;
+  std::size_t n = 0;
+  AllocCounter counter;
+  n = cw.stateSize();
+  cw.getState(x.data());
+  h = cw.stateHash();
+  const long allocs = counter.stop();
+  EXPECT_EQ(allocs, 0);
+  EXPECT_EQ(n, x.size());
+  EXPECT_EQ(x.back(), 3.0);  // the controller's update count (steps 0, 4, 8), last in the flat state
+  EXPECT_EQ(h, w.stateHash());
 }
 
 TEST(WorldApi, RobotInterfaceDescribesActuatorsAndSoles) {

@@ -141,19 +141,24 @@ void BalanceController::update(const SensorReadings& s, Commands& cmd) {
   }
 }
 
-void BalanceController::saveState(std::vector<double>& out) const {
-  out.clear();
+std::size_t BalanceController::stateSize() const {
+  std::size_t n = 0;
   for (const Foot& f : feet_)
     for (int ax = 0; ax < 2; ++ax)
-      if (f.act[ax] >= 0) f.ctrl[ax].saveState(out);
+      if (f.act[ax] >= 0) n += f.ctrl[ax].stateSize();
+  return n;
 }
 
-void BalanceController::restoreState(const std::vector<double>& in) {
-  size_t off = 0;
+void BalanceController::saveState(double* out) const {
+  for (const Foot& f : feet_)
+    for (int ax = 0; ax < 2; ++ax)
+      if (f.act[ax] >= 0) out = f.ctrl[ax].saveState(out);
+}
+
+void BalanceController::restoreState(const double* in) {
   for (Foot& f : feet_)
     for (int ax = 0; ax < 2; ++ax)
-      if (f.act[ax] >= 0) f.ctrl[ax].restoreState(in, off);
-  if (off != in.size()) throw std::invalid_argument("balance controller: checkpoint state has the wrong size");
+      if (f.act[ax] >= 0) in = f.ctrl[ax].restoreState(in);
 }
 
 }  // namespace fulcrum::control

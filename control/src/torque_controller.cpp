@@ -1,5 +1,6 @@
 #include "fulcrum/control/torque_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,17 +32,14 @@ void ContactTorqueController::reset() {
   ca_.reset();
 }
 
-void ContactTorqueController::saveState(std::vector<double>& out) const {
-  out.insert(out.end(), c_.state().begin(), c_.state().end());
-  out.insert(out.end(), ca_.state().begin(), ca_.state().end());
+double* ContactTorqueController::saveState(double* out) const {
+  out = std::copy(c_.state().begin(), c_.state().end(), out);
+  return std::copy(ca_.state().begin(), ca_.state().end(), out);
 }
 
-void ContactTorqueController::restoreState(const std::vector<double>& in, size_t& offset) {
-  const size_t n1 = c_.state().size(), n2 = ca_.state().size();
-  if (offset + n1 + n2 > in.size()) throw std::invalid_argument("torque controller: checkpoint state too short");
-  c_.setState(std::vector<double>(in.begin() + offset, in.begin() + offset + n1));
-  ca_.setState(std::vector<double>(in.begin() + offset + n1, in.begin() + offset + n1 + n2));
-  offset += n1 + n2;
+const double* ContactTorqueController::restoreState(const double* in) {
+  in = c_.setState(in);
+  return ca_.setState(in);
 }
 
 }  // namespace fulcrum::control

@@ -27,6 +27,7 @@ using detail::requireMap;
 using detail::toDouble;
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kMaxGravity = 1000.0;  // [m/s^2], about 100 g: beyond it a typo, not a planet
 
 double number(const Ctx& c, const YAML::Node& map, const char* k, const std::string& key, double dflt) {
   const YAML::Node n = map[k];
@@ -144,7 +145,7 @@ void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   if (n) {
     checkKeys(c, n, key,
               {"dt", "control_every", "control_rate_hz", "integrator", "implicit_servo_damping", "duration", "max_velocity",
-               "max_position"});
+               "max_position", "gravity"});
     w.dt = positive(c, n, "dt", key, w.dt);
     if (w.dt > kMaxDt) c.fail("physics.dt", "expected at most 0.01 s, got " + sim::shortest(w.dt), n["dt"]);
     if (w.dt < kMinDt)
@@ -171,6 +172,11 @@ void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
     w.integrator = integ == "rk4" ? sim::Integrator::RK4 : sim::Integrator::SemiImplicitEuler;
     w.implicit_servo_damping = boolean(c, n, "implicit_servo_damping", key, true);
     duration = positive(c, n, "duration", key, duration);
+    s.gravity = vec3(c, n, "gravity", key, s.gravity);
+    if (!(s.gravity.norm() <= kMaxGravity))
+      c.fail("physics.gravity", "expected |g| <= " + sim::shortest(kMaxGravity) + " m/s^2, got |g| = " +
+                                    sim::shortest(s.gravity.norm()),
+             n["gravity"]);
   }
   try {
     setDuration(s, duration);

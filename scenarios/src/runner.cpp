@@ -58,12 +58,13 @@ void ScenarioController::update(const sim::SensorReadings& sensors, sim::Command
   if (balance_) balance_->update(sensors, commands);
 }
 
-void ScenarioController::saveState(std::vector<double>& out) const {
+std::size_t ScenarioController::stateSize() const { return balance_ ? balance_->stateSize() : 0; }
+
+void ScenarioController::saveState(double* out) const {
   if (balance_) balance_->saveState(out);
-  else out.clear();
 }
 
-void ScenarioController::restoreState(const std::vector<double>& in) {
+void ScenarioController::restoreState(const double* in) {
   if (balance_) balance_->restoreState(in);
 }
 
@@ -120,6 +121,7 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     if (msg.rfind(s.model_path, 0) != 0) msg = s.model_path + ": " + msg;
     fail(s, "robot.urdf", msg);
   }
+  model.gravity = s.gravity;  // physics.gravity (the URDF has none)
   model_hash_ = sim::modelFileHash(urdf_, model);
   try {
     ground_ = makeGround(s.ground);
@@ -191,9 +193,13 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   if (s.settle) {
     if (!model.floating) fail(s, "initial.settle", "needs a floating base (robot.floating: true)");
     if (s.soles.empty()) fail(s, "initial.settle", "needs at least one sole (contact.soles)");
-    // Put the lowest sole point on the ground (at t = 0), sunk by the static
-    // deflection M g / (k n) of the points of the soles that touch: those whose
-    // lowest corner is within 1 mm of the lowest one (a lifted foot carries nothing).
+    // Lower the robot along world z (at t = 0) to the depth at which the sole
+    // points' normal springs carry the weight's component along the ground
+    // normal, M (-g . n): sum_i k_i max(0, s - h_i) = M (-g . n), h_i the height
+    // of point i above the ground (along n) and s the sinking along n. Only the
+    // points that reach the ground count (a lifted foot, or the raised edge of a
+    // sole that is not parallel to the ground, carries nothing); the left side is
+    // piecewise linear and increasing in s, so it is solved exactly.
     Data d(model);
     forwardKinematics(model, d, q0_);
     updateFramePlacements(model, d);
@@ -201,25 +207,31 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     Transform X_WG;
     Motion vg;
     ground_->evaluate(0.0, X_WG, vg);
-    std::vector<double> sole_lowest;
-    double lowest = 1e300, kn = 0.0;
+    const Vec3 normal = X_WG.R.col(2);
+    const double load = -d.mass * model.gravity.dot(normal);
+    if (!(load > 0.0)) fail(s, "initial.settle", "gravity does not press the robot onto the ground (physics.gravity)");
+    std::vector<std::pair<double, double>> points;  // (height along the normal, stiffness)
     for (const sim::SoleSpec& sp : s.soles) {
       const Transform X = solePose(model, d, sp);
-      double l = 1e300;
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b) {
-          const Vec3 p = X.actPoint(Vec3((a - 0.5) * sp.length, (b - 0.5) * sp.width, 0.0));
-          l = std::min(l, X_WG.actInvPoint(p).z());
+      for (int iy = 0; iy < sp.ny; ++iy)
+        for (int ix = 0; ix < sp.nx; ++ix) {
+          const Vec3 p = X.actPoint(Vec3(sp.length * (static_cast<double>(ix) / (sp.nx - 1) - 0.5),
+                                         sp.width * (static_cast<double>(iy) / (sp.ny - 1) - 0.5), 0.0));
+          points.emplace_back(X_WG.actInvPoint(p).z(), sp.params.stiffness);
         }
-      sole_lowest.push_back(l);
-      lowest = std::min(lowest, l);
     }
-    for (std::size_t k = 0; k < s.soles.size(); ++k)
-      if (sole_lowest[k] < lowest + 1e-3) kn += s.soles[k].params.stiffness * s.soles[k].nx * s.soles[k].ny;
-    const double deflection = d.mass * model.gravity.norm() / kn;
-    const Vec3 normal = X_WG.R.col(2);
+    std::sort(points.begin(), points.end());
+    // Walk up the sorted heights: with the first m points in contact the force
+    // is K s - sum k_i h_i (K = sum k_i); the root is in [h_m-1, h_m].
+    double K = 0.0, Kh = 0.0, sink = 0.0;
+    for (std::size_t m = 0; m < points.size(); ++m) {
+      K += points[m].second;
+      Kh += points[m].second * points[m].first;
+      sink = (load + Kh) / K;
+      if (m + 1 == points.size() || sink <= points[m + 1].first) break;
+    }
     // Moving the base by dz along world z moves the points by dz n_z along the ground normal.
-    base.position.z() -= (lowest + deflection) / std::max(normal.z(), 1e-6);
+    base.position.z() -= sink / std::max(normal.z(), 1e-6);
     setBase();
   }
 
@@ -336,12 +348,18 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   } catch (const std::invalid_argument& e) {
     fail(s, "initial", e.what());
   }
+  initial_ = w.save();
 
   if (s.metrics == MetricsKind::Auto) kind_ = (support_.size() >= 2 || wm.njoints >= 8) ? MetricsKind::Humanoid : MetricsKind::Pendulum;
   else kind_ = s.metrics;
 }
 
-void Runner::reset() { world_->reset(q0_, v0_); }
+void Runner::reset() {
+  world_->restore(initial_);
+  // The scenario controller also when it is detached (external control).
+  if (controller_ && controller_->stateSize() == initial_.controller.size())
+    controller_->restoreState(initial_.controller.data());
+}
 
 sim::StepStatus Runner::step() {
   step1();
@@ -480,6 +498,7 @@ std::string Runner::logHeader(const std::string& start_checkpoint) const {
                          {"balance_inertia", ip.balance_inertia},
                          {"weld_massless", ip.weld_massless},
                          {"massless_armature", ip.massless_armature}};
+  h["gravity"] = {w.model().gravity.x(), w.model().gravity.y(), w.model().gravity.z()};
   h["dt"] = w.config().dt;
   h["control_every"] = w.config().control_every;
   h["integrator"] = sim::integratorName(w.config().integrator);
@@ -521,6 +540,14 @@ std::unique_ptr<Runner> makeReplayRunner(const std::string& header_json, const s
       if (!std::isfinite(a) || a < 0.0 || a > 1e9)
         throw ScenarioError("corrupt header: inertia_policy.massless_armature = " + formatNumber(a));
       spec.inertia_policy.massless_armature = a;
+    }
+    // The gravity the run used (logs written before it was recorded: the
+    // scenario's, which was then always the default).
+    if (const auto g = h.find("gravity"); g != h.end()) {
+      const std::vector<double> gv = g->get<std::vector<double>>();
+      if (gv.size() != 3 || !std::isfinite(gv[0]) || !std::isfinite(gv[1]) || !std::isfinite(gv[2]))
+        throw ScenarioError("corrupt header: gravity is not 3 finite numbers");
+      spec.gravity = Vec3(gv[0], gv[1], gv[2]);
     }
   } catch (const nlohmann::json::exception& e) {
     throw ScenarioError(source + ": corrupt header: " + e.what());

@@ -833,6 +833,102 @@ static int compareWithCli(const char* summary_path, const char* scenario, long s
   return g_failures == 0 ? 0 : 1;
 }
 
+/* The flat state is the whole state: after fulcrum_sim_set_full_state(x) the
+ * future depends only on x, whatever was pending (a push applied by step1, the
+ * inputs of a diverged step), and a diverged step changes no entry of it. */
+static const char* const kPush = FULCRUM_SOURCE_DIR "/scenarios/humanoid_push_one_leg.yaml";
+
+static void hashAfter(fulcrum_sim* s, const double* x, long n, long steps, char* out) {
+  CHECK(fulcrum_sim_set_full_state(s, x, (size_t)n) == FULCRUM_OK);
+  CHECK(fulcrum_sim_step(s, steps) == FULCRUM_OK);
+  CHECK(fulcrum_sim_state_hash(s, out, FULCRUM_HASH_SIZE) == FULCRUM_OK);
+}
+
+static void testSetStateDropsPendingInputs(void) {
+  fulcrum_sim *a = fulcrum_sim_load(kPush, NULL, 0), *b = fulcrum_sim_load(kPush, NULL, 0);
+  char ha[FULCRUM_HASH_SIZE], hb[FULCRUM_HASH_SIZE];
+  double *x;
+  long n;
+  CHECK(a != NULL && b != NULL);
+  if (!a || !b) return;
+  n = fulcrum_sim_state_size(a);
+  x = (double*)malloc(sizeof(double) * (size_t)n);
+  /* 2 steps into the push (t = 1 s), step1 (which applies it), set the state back. */
+  CHECK(fulcrum_sim_step(a, 4002) == FULCRUM_OK);
+  CHECK(fulcrum_sim_get_full_state(a, x, (size_t)n) == FULCRUM_OK);
+  CHECK(fulcrum_sim_step1(a) == FULCRUM_OK);
+  hashAfter(a, x, n, 200, ha);
+  CHECK(fulcrum_sim_step(b, 4002) == FULCRUM_OK);
+  hashAfter(b, x, n, 200, hb);
+  printf("push branch: after step1 + set_state %s, fresh %s\n", ha, hb);
+  CHECK(strcmp(ha, hb) == 0);
+  free(x);
+  fulcrum_sim_free(a);
+  fulcrum_sim_free(b);
+}
+
+static void testDivergedStepChangesNothing(void) {
+  fulcrum_sim *a = fulcrum_sim_load(kDiverge, NULL, 0), *b = fulcrum_sim_load(kDiverge, NULL, 0);
+  char ha[FULCRUM_HASH_SIZE], hb[FULCRUM_HASH_SIZE], h0[FULCRUM_HASH_SIZE];
+  double *x, *before, *after;
+  long n, k;
+  int r = FULCRUM_OK, same = 1;
+  CHECK(a != NULL && b != NULL);
+  if (!a || !b) return;
+  n = fulcrum_sim_state_size(a);
+  x = (double*)malloc(sizeof(double) * (size_t)n);
+  before = (double*)malloc(sizeof(double) * (size_t)n);
+  after = (double*)malloc(sizeof(double) * (size_t)n);
+  CHECK(fulcrum_sim_step(a, 30) == FULCRUM_OK); /* before the push (step 40) */
+  CHECK(fulcrum_sim_get_full_state(a, x, (size_t)n) == FULCRUM_OK);
+  while (r == FULCRUM_OK && fulcrum_sim_step_count(a) < fulcrum_sim_planned_steps(a)) {
+    CHECK(fulcrum_sim_get_full_state(a, before, (size_t)n) == FULCRUM_OK);
+    CHECK(fulcrum_sim_state_hash(a, h0, sizeof h0) == FULCRUM_OK);
+    r = fulcrum_sim_step(a, 1);
+  }
+  CHECK(r == FULCRUM_DIVERGED);
+  /* Split too: step1, then step2 diverges again. */
+  CHECK(fulcrum_sim_step1(a) == FULCRUM_OK);
+  CHECK(fulcrum_sim_step2(a) == FULCRUM_DIVERGED);
+  CHECK(fulcrum_sim_get_full_state(a, after, (size_t)n) == FULCRUM_OK);
+  for (k = 0; k < n; ++k) same = same && memcmp(&before[k], &after[k], sizeof(double)) == 0;
+  CHECK(same); /* every entry bit for bit */
+  CHECK(fulcrum_sim_state_hash(a, ha, sizeof ha) == FULCRUM_OK);
+  CHECK(strcmp(ha, h0) == 0);
+  /* After the diverged steps, back to x: the push they tried does not linger. */
+  hashAfter(a, x, n, 5, ha);
+  CHECK(fulcrum_sim_step(b, 30) == FULCRUM_OK);
+  hashAfter(b, x, n, 5, hb);
+  CHECK(strcmp(ha, hb) == 0);
+  free(x);
+  free(before);
+  free(after);
+  fulcrum_sim_free(a);
+  fulcrum_sim_free(b);
+}
+
+/* Gravity of a loaded model is settable; a sim's model is not. */
+static void testModelGravity(void) {
+  fulcrum_model* m = fulcrum_model_load_urdf(kPendulum, 0, NULL, 0);
+  fulcrum_sim* s = fulcrum_sim_load(kHold, NULL, 0);
+  const double moon[3] = {0.0, 0.0, -1.62}, bad[3] = {0.0, NAN, 0.0};
+  double g[3] = {0, 0, 0};
+  CHECK(m != NULL && s != NULL);
+  if (!m || !s) return;
+  CHECK(fulcrum_model_set_gravity(m, moon) == FULCRUM_OK);
+  CHECK(fulcrum_model_gravity(m, g) == FULCRUM_OK);
+  CHECK(g[0] == 0.0 && g[1] == 0.0 && g[2] == -1.62);
+  CHECK(fulcrum_model_set_gravity(m, bad) != FULCRUM_OK);
+  CHECK_ERROR_HAS("g[1] is not finite");
+  CHECK(fulcrum_model_gravity(m, g) == FULCRUM_OK && g[2] == -1.62); /* unchanged */
+  CHECK(fulcrum_model_set_gravity(NULL, moon) != FULCRUM_OK);
+  CHECK_ERROR_HAS("model is NULL");
+  CHECK(fulcrum_model_set_gravity((fulcrum_model*)fulcrum_sim_model(s), moon) != FULCRUM_OK);
+  CHECK_ERROR_HAS("read-only");
+  fulcrum_model_free(m);
+  fulcrum_sim_free(s);
+}
+
 int main(int argc, char** argv) {
   if (argc == 5 && strcmp(argv[1], "--cli-summary") == 0) return compareWithCli(argv[2], argv[3], atol(argv[4]));
   if (argc != 1) {
@@ -848,6 +944,9 @@ int main(int argc, char** argv) {
   testStepSplit();
   testExternalController();
   testDivergence();
+  testSetStateDropsPendingInputs();
+  testDivergedStepChangesNothing();
+  testModelGravity();
   testSimNullHandles();
   printf("%d checks, %d failed\n", g_checks, g_failures);
   return g_failures == 0 ? 0 : 1;

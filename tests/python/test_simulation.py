@@ -226,3 +226,64 @@ def test_step_split_applies_the_scenarios_pushes(tmp_path):
     assert c.state_hash != a.state_hash
     # The 60 N, 10 ms push on the 8 kg robot: about 0.075 m/s of base velocity in x.
     assert abs((a.v - c.v)[3]) > 0.02, (a.v - c.v)[:6]
+
+
+PUSH = SOURCE_DIR / "scenarios" / "humanoid_push_one_leg.yaml"
+C_DIVERGE = SOURCE_DIR / "tests" / "data" / "c" / "diverge.yaml"
+
+
+def _hash_after(s, x, steps):
+    s.set_state(x)
+    s.step(steps)
+    return s.state_hash
+
+
+def test_set_state_drops_the_pending_push():
+    # 2 steps into the push (t = 1 s), step1 applies it, set_state(x): the push
+    # must not be applied twice (the future depends only on x).
+    a = fulcrum.Simulation(str(PUSH))
+    a.step(4002)
+    x = a.get_state()
+    a.step1()
+    h_split = _hash_after(a, x, 200)
+    b = fulcrum.Simulation(str(PUSH))
+    b.step(4002)
+    assert _hash_after(b, x, 200) == h_split
+
+
+def test_a_diverged_step_changes_nothing_and_does_not_linger():
+    a = fulcrum.Simulation(str(C_DIVERGE))
+    a.step(30)  # the 1e8 N push starts at step 40
+    x = a.get_state()
+    before = None
+    with pytest.raises(fulcrum.Error):
+        while True:
+            before, h0 = a.get_state(), a.state_hash
+            a.step(1)
+    after = a.get_state()
+    assert np.array_equal(after.view(np.uint64), before.view(np.uint64))  # every entry, bit for bit
+    assert a.state_hash == h0
+    h = _hash_after(a, x, 5)
+    b = fulcrum.Simulation(str(C_DIVERGE))
+    b.step(30)
+    assert _hash_after(b, x, 5) == h
+
+
+def test_model_gravity_is_settable():
+    m = fulcrum.load_urdf(str(SOURCE_DIR / "robots" / "models" / "paper_pendulum.urdf"), floating=False)
+    np.testing.assert_array_equal(m.gravity, [0.0, 0.0, -9.81])
+    d = fulcrum.Data(m)
+    q = m.neutral()
+    q[0] = 0.3
+    z = np.zeros(m.nv)
+    a_earth = fulcrum.aba(m, d, q, z, z)
+    m.gravity = [0.0, 0.0, -1.62]
+    np.testing.assert_array_equal(m.gravity, [0.0, 0.0, -1.62])
+    a_moon = fulcrum.aba(m, d, q, z, z)
+    # With no velocity and no torque the acceleration is linear in g.
+    np.testing.assert_allclose(a_moon, a_earth * (1.62 / 9.81), rtol=1e-12, atol=1e-15)
+    with pytest.raises(fulcrum.Error, match=r"gravity\[2\] is not finite"):
+        m.gravity = [0.0, 0.0, float("nan")]
+    with pytest.raises(fulcrum.Error, match="expected 3 numbers"):
+        m.gravity = [0.0, -9.81]
+    np.testing.assert_array_equal(m.gravity, [0.0, 0.0, -1.62])

@@ -314,6 +314,19 @@ int fulcrum_model_gravity(const fulcrum_model* m, double g[3]) {
   });
 }
 
+int fulcrum_model_set_gravity(fulcrum_model* m, const double g[3]) {
+  return guarded("fulcrum_model_set_gravity", [&] {
+    if (!m) return fail("fulcrum_model_set_gravity", "model is NULL");
+    if (!g) return fail("fulcrum_model_set_gravity", "g is NULL");
+    if (m->borrowed)
+      return fail("fulcrum_model_set_gravity", "the model of a simulation is read-only (set physics.gravity in its scenario)");
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(g[k])) return fail("fulcrum_model_set_gravity", "g[" + std::to_string(k) + "] is not finite");
+    m->owned.gravity = Vec3(g[0], g[1], g[2]);
+    return FULCRUM_OK;
+  });
+}
+
 int fulcrum_model_neutral(const fulcrum_model* m, double* q) {
   return guarded("fulcrum_model_neutral", [&] {
     if (!m) return fail("fulcrum_model_neutral", "model is NULL");

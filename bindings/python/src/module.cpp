@@ -121,7 +121,7 @@ py::array_t<double> vectorOut(const Eigen::Matrix<double, N, 1>& v) { return vec
 
 // ---- Model and Data -------------------------------------------------------------
 
-using ModelPtr = std::shared_ptr<Model>;  // never mutated: Python sees read-only properties
+using ModelPtr = std::shared_ptr<Model>;  // Python sees read-only properties but gravity
 
 struct PyData {
   explicit PyData(ModelPtr m) : model(std::move(m)), data(*model) {}
@@ -363,7 +363,7 @@ PYBIND11_MODULE(_fulcrum, m) {
   });
 
   // ---- Model ----
-  py::class_<Model, ModelPtr>(m, "Model", "An immutable rigid-body tree (fulcrum::Model).")
+  py::class_<Model, ModelPtr>(m, "Model", "A rigid-body tree (fulcrum::Model); read-only but for gravity.")
       .def_property_readonly("name", [](const Model& x) { return x.name; })
       .def_property_readonly("floating", [](const Model& x) { return x.floating; })
       .def_property_readonly("nq", [](const Model& x) { return x.nq; })
@@ -379,7 +379,15 @@ PYBIND11_MODULE(_fulcrum, m) {
                                return n;
                              })
       .def_property_readonly("mass", [](const Model& x) { return x.totalMass(); })
-      .def_property_readonly("gravity", [](const Model& x) { return vectorOut(x.gravity); })
+      .def_property(
+          "gravity", [](const Model& x) { return vectorOut(x.gravity); },
+          [](Model& x, const Array& g) {
+            if (g.ndim() != 1 || g.shape(0) != 3) throw Error("gravity: expected 3 numbers [x, y, z] in m/s^2");
+            for (int k = 0; k < 3; ++k)
+              if (!std::isfinite(g.data()[k])) throw Error("gravity[" + std::to_string(k) + "] is not finite");
+            x.gravity = Vec3(g.data()[0], g.data()[1], g.data()[2]);
+          },
+          "Gravity [m/s^2], world axes, for the algorithms (a Simulation's is its scenario's physics.gravity).")
       .def("joint_q_index", [](const Model& x, const std::string& n) { return x.jointQ(jointIndex(x, n)); }, py::arg("name"),
            "Index of the joint's position in q.")
       .def("joint_v_index", [](const Model& x, const std::string& n) { return x.jointV(jointIndex(x, n)); }, py::arg("name"),

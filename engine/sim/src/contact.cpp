@@ -105,18 +105,31 @@ void ContactModel::compute(const Model& model, const Data& data, const Ground& g
       }
       Vec3 anchor = st.anchor;
       if (st.status == PointContact::Lifted) anchor = Vec3(pG.x(), pG.y(), 0.0);  // touch-down
+      // An elasto-plastic (Dahl-type) element: the anchor spring is the elastic
+      // part, the anchor's motion the plastic slip. The spring's force may not
+      // exceed the cone: if it would, the anchor is pulled along the spring's own
+      // line towards the point until the spring carries exactly mu f_n, so a slip
+      // only ever shortens the spring (it releases stored energy, never adds any).
+      const double fmax = P.friction * fn;
+      const double ex = pG.x() - anchor.x(), ey = pG.y() - anchor.y();  // spring elongation
+      const double elong = std::sqrt(ex * ex + ey * ey);
+      PointContact status = PointContact::Touching;
+      if (P.tangential_stiffness * elong > fmax) {
+        const double keep = fmax / (P.tangential_stiffness * elong);  // in [0, 1)
+        anchor.x() = pG.x() - keep * ex;
+        anchor.y() = pG.y() - keep * ey;
+        status = PointContact::Sliding;
+      }
+      // The damper acts in parallel; the total is limited to the cone as well
+      // (scaled back along its own direction). With the spring inside the cone,
+      // that limit only takes away damper force: the element's power on the foot
+      // stays <= 0 (docs/contact.md, "Friction element").
       Eigen::Vector2d ft(-P.tangential_stiffness * (pG.x() - anchor.x()) - P.tangential_damping * vG.x(),
                          -P.tangential_stiffness * (pG.y() - anchor.y()) - P.tangential_damping * vG.y());
-      const double fmax = P.friction * fn;
       const double fnorm = ft.norm();
-      PointContact status = PointContact::Touching;
       if (fnorm > fmax) {
         ft *= fmax / fnorm;
         status = PointContact::Sliding;
-        // Move the anchor so that the spring alone carries the Coulomb force.
-        const Eigen::Vector2d dir = ft / std::max(fmax, 1e-300);
-        anchor.x() = pG.x() + dir.x() * fmax / P.tangential_stiffness;
-        anchor.y() = pG.y() + dir.y() * fmax / P.tangential_stiffness;
       }
       if (update_anchors) {
         st.anchor = anchor;

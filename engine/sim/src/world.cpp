@@ -1,5 +1,6 @@
 #include "fulcrum/sim/world.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -8,6 +9,7 @@
 #include "fulcrum/engine/aba.h"
 #include "fulcrum/engine/crba.h"
 #include "fulcrum/engine/kinematics.h"
+#include "fulcrum/engine/sincos.h"
 
 namespace fulcrum::sim {
 
@@ -80,6 +82,7 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
       config_(config) {
   implicit_ = config_.implicit_servo_damping && config_.integrator == Integrator::SemiImplicitEuler;
   if (!ground_) throw std::invalid_argument("world: no ground");
+  if (!model_.gravity.allFinite()) throw std::invalid_argument("world: gravity is not finite");
   if (!(config_.dt > 0.0) || !std::isfinite(config_.dt) || config_.dt > 0.1)
     throw std::invalid_argument("world: dt must be in (0, 0.1] s, got " + num(config_.dt));
   if (config_.control_every < 1) throw std::invalid_argument("world: control_every must be >= 1");
@@ -157,10 +160,20 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
   for (VecX* x : {&a1_, &a2_, &a3_, &a4_, &v1_, &v2_, &v3_, &v4_, &vavg_}) *x = VecX::Zero(nv);
   q1_ = state_.q;
   qtmp_ = state_.q;
-  ctrl_scratch_.reserve(256);
   state_.controller.reserve(256);
   scratch_ = state_;
   scratch_.controller.reserve(256);
+  backup_ = state_;
+  backup_.controller.reserve(256);
+}
+
+void World::setController(Controller* c) {
+  controller_ = c;
+  if (c) {
+    backup_.controller.resize(c->stateSize());
+    state_.controller.reserve(backup_.controller.size());
+    scratch_.controller.reserve(backup_.controller.size());
+  }
 }
 
 std::string World::checkQV(const VecX& q, const VecX& v) const {
@@ -194,6 +207,11 @@ void World::reset(const VecX& q, const VecX& v) {
   std::fill(state_.commands.rate.begin(), state_.commands.rate.end(), 0.0);
   state_.rng = config_.noise.seed;
   clearSensors();
+  clearInputs();
+}
+
+void World::clearInputs() {
+  for (Force& f : fuser_) f = Force::Zero();
   step1_done_ = false;
 }
 
@@ -223,8 +241,10 @@ void World::integrate(const VecX& q, const VecX& vdt, VecX& out) const {
     const double th = w.norm();
     Quat dQ = Quat::Identity();
     if (th > 0.0) {
-      const double s = std::sin(0.5 * th) / th;
-      dQ = Quat(std::cos(0.5 * th), s * w.x(), s * w.y(), s * w.z());
+      double sh = 0.0, ch = 1.0;
+      sinCos(0.5 * th, sh, ch);  // the engine's own, not libm's (sincos.h)
+      const double s = sh / th;
+      dQ = Quat(ch, s * w.x(), s * w.y(), s * w.z());
     }
     const Quat Qn = (Q * dQ).normalized();
     out[3] = Qn.w();
@@ -410,6 +430,18 @@ Vec3 World::rk4Stage(double h, const VecX& vprev, const VecX& aprev, const Vec3&
 
 void World::step1() {
   if (step1_done_) return;
+  // What this step may change before it is known to succeed: kept so that a
+  // diverged step leaves the whole state as it was (copies of equal sizes: no
+  // allocation).
+  backup_.contact = state_.contact;
+  backup_.commands = state_.commands;
+  backup_.rng = state_.rng;
+  backup_.sensors = state_.sensors;
+  backup_controller_ = controller_;
+  if (controller_) {
+    backup_.controller.resize(controller_->stateSize());
+    controller_->saveState(backup_.controller.data());
+  }
   evaluateContact(state_.q, state_.v, state_.t, true);
   if (controlDue()) readSensors();
   step1_done_ = true;
@@ -436,13 +468,25 @@ bool World::setCommand(int actuator, double value, double rate) {
 StepStatus World::step2() {
   step1();
   step1_done_ = false;
+  StepStatus status = StepStatus::Diverged;
   try {
-    return advance();
+    status = advance();
   } catch (const std::exception& e) {  // a singular articulated inertia (aba)
     error_ = "simulation failed at step " + std::to_string(state_.step + 1) + ", t = " + num(state_.t + config_.dt) +
              " s: " + e.what();
-    return StepStatus::Diverged;
   }
+  if (status != StepStatus::Ok) undoStep();
+  return status;
+}
+
+void World::undoStep() {
+  // q, v, t and step are only written once the step succeeded; the rest is put back.
+  state_.contact = backup_.contact;
+  state_.commands = backup_.commands;
+  state_.rng = backup_.rng;
+  state_.sensors = backup_.sensors;
+  if (controller_ && controller_ == backup_controller_ && backup_.controller.size() == controller_->stateSize())
+    controller_->restoreState(backup_.controller.data());
 }
 
 StepStatus World::advance() {
@@ -501,7 +545,8 @@ StepStatus World::advance() {
 
 SimState World::save() const {
   SimState s = state_;
-  if (controller_) controller_->saveState(s.controller);
+  s.controller.assign(controller_ ? controller_->stateSize() : 0, 0.0);
+  if (controller_) controller_->saveState(s.controller.data());
   return s;
 }
 
@@ -525,6 +570,8 @@ std::string World::validate(const SimState& s) const {
   for (std::size_t a = 0; a < actuators_.size(); ++a)
     if (!std::isfinite(s.commands.value[a]) || !std::isfinite(s.commands.rate[a]))
       return "command of the actuator on joint '" + actuators_[a].joint + "' is not finite";
+  if (controller_ && s.controller.size() != controller_->stateSize())
+    return sz("controller state", s.controller.size(), controller_->stateSize());
   return "";
 }
 
@@ -532,8 +579,8 @@ void World::restore(const SimState& s) {
   const std::string why = validate(s);
   if (!why.empty()) throw std::invalid_argument("restore: " + why);
   state_ = s;
-  step1_done_ = false;
-  if (controller_) controller_->restoreState(s.controller);
+  clearInputs();
+  if (controller_) controller_->restoreState(s.controller.data());
 }
 
 RobotInterface World::robotInterface() const {
@@ -549,15 +596,13 @@ RobotInterface World::robotInterface() const {
 
 namespace {
 constexpr std::size_t kSensorsPerSole = 6 + 3 + 3 + 2;
+constexpr std::size_t kHashBuffer = 512;  // doubles of controller state hashed from the stack
 }
 
 std::size_t World::stateSize() const {
   std::size_t n = 2 + model_.nq + model_.nv + 4 * state_.contact.size() + 2 * actuators_.size() + 2;
   n += 1 + 2 * model_.njoints + 4 + 3 + kSensorsPerSole * state_.sensors.ft.size();
-  if (controller_) {
-    controller_->saveState(ctrl_scratch_);
-    n += ctrl_scratch_.size();
-  }
+  if (controller_) n += controller_->stateSize();
   return n;
 }
 
@@ -592,10 +637,7 @@ void World::getState(double* out) const {
     out[k++] = f.normal_force;
     out[k++] = f.valid_zmp ? 1.0 : 0.0;
   }
-  if (controller_) {
-    controller_->saveState(ctrl_scratch_);
-    for (double x : ctrl_scratch_) out[k++] = x;
-  }
+  if (controller_) controller_->saveState(out + k);
 }
 
 bool World::setState(const double* in, std::size_t size) {
@@ -659,8 +701,8 @@ bool World::setState(const double* in, std::size_t size) {
     return false;
   }
   std::swap(state_, scratch_);
-  step1_done_ = false;
-  if (controller_) controller_->restoreState(state_.controller);
+  clearInputs();
+  if (controller_) controller_->restoreState(state_.controller.data());
   return true;
 }
 
@@ -678,8 +720,18 @@ std::uint64_t World::stateHash() const {
   h = fnv1a(state_.commands.rate.data(), sizeof(double) * state_.commands.rate.size(), h);
   h = fnv1a(&state_.rng, sizeof(state_.rng), h);
   if (controller_) {
-    controller_->saveState(ctrl_scratch_);
-    h = fnv1a(ctrl_scratch_.data(), sizeof(double) * ctrl_scratch_.size(), h);
+    // Through a buffer on the stack (const and allocation-free: concurrent
+    // const calls share nothing); a controller state beyond it goes through the heap.
+    const std::size_t n = controller_->stateSize();
+    std::array<double, kHashBuffer> local;
+    std::vector<double> big;
+    double* buf = local.data();
+    if (n > local.size()) {
+      big.resize(n);
+      buf = big.data();
+    }
+    controller_->saveState(buf);
+    h = fnv1a(buf, sizeof(double) * n, h);
   }
   return h;
 }

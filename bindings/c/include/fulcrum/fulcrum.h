@@ -92,6 +92,10 @@ FULCRUM_C_API int fulcrum_model_joint_index(const fulcrum_model* m, const char* 
 FULCRUM_C_API double fulcrum_model_mass(const fulcrum_model* m);
 /* Gravity (world axes) into g[3]. */
 FULCRUM_C_API int fulcrum_model_gravity(const fulcrum_model* m, double g[3]);
+/* Sets a loaded model's gravity [m/s^2] (world axes; finite entries) for the
+ * algorithms. A sim's model (fulcrum_sim_model) is read-only: a simulation's
+ * gravity is its scenario's physics.gravity. FULCRUM_ERROR otherwise. */
+FULCRUM_C_API int fulcrum_model_set_gravity(fulcrum_model* m, const double g[3]);
 /* Neutral configuration (zero joints, identity base orientation) into q[nq]. */
 FULCRUM_C_API int fulcrum_model_neutral(const fulcrum_model* m, double* q);
 
@@ -129,8 +133,11 @@ FULCRUM_C_API const fulcrum_model* fulcrum_sim_model(const fulcrum_sim* s);
 
 /* n physics steps (n >= 0) with the scenario's pushes and the registered
  * controller (the scenario's, or none under external control). Returns
- * FULCRUM_DIVERGED on divergence (the state stays at the last good step, the
- * message names the step), FULCRUM_ERROR on a bad argument. A step opened by
+ * FULCRUM_DIVERGED on divergence (the whole state stays at the last good
+ * step: fulcrum_sim_get_full_state and fulcrum_sim_state_hash give what they
+ * gave before the diverged step, contact anchors, held sensors, noise
+ * generator, controller state and commands included; the message names the
+ * step), FULCRUM_ERROR on a bad argument. A step opened by
  * fulcrum_sim_step1 counts as the first of the n and is finished as
  * fulcrum_sim_step2 does (with the commands as they are). */
 FULCRUM_C_API int fulcrum_sim_step(fulcrum_sim* s, long n);
@@ -164,7 +171,10 @@ FULCRUM_C_API int fulcrum_sim_state_hash(const fulcrum_sim* s, char* out, size_t
 /* Flat state (World::stateSize/getState/setState; layout in
  * docs/simulation.md, "Flat state"): size is the caller's array length and
  * must equal fulcrum_sim_state_size. set validates (sizes, finite values, unit
- * quaternion, contact statuses) and leaves the state unchanged on failure. */
+ * quaternion, contact statuses) and leaves the state unchanged on failure; on
+ * success it also drops what was pending for the next step (an open step1 and
+ * its pushes), so the future depends only on the state set and the inputs
+ * given from then on. */
 FULCRUM_C_API long fulcrum_sim_state_size(const fulcrum_sim* s);
 FULCRUM_C_API int fulcrum_sim_get_full_state(const fulcrum_sim* s, double* out, size_t size);
 FULCRUM_C_API int fulcrum_sim_set_full_state(fulcrum_sim* s, const double* in, size_t size);

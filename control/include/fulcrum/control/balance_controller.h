@@ -76,8 +76,9 @@ class BalanceController : public Controller {
   BalanceController(const Model& model, const RobotInterface& robot, const BalanceControllerConfig& config);
 
   void update(const SensorReadings& sensors, Commands& commands) override;
-  void saveState(std::vector<double>& out) const override;
-  void restoreState(const std::vector<double>& in) override;
+  std::size_t stateSize() const override;
+  void saveState(double* out) const override;
+  void restoreState(const double* in) override;
 
   const BalanceSnapshot& last() const { return last_; }
   const BalanceControllerConfig& config() const { return config_; }

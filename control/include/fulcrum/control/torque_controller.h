@@ -26,9 +26,12 @@ class ContactTorqueController {
   void reset();
 
   TorqueController kind() const { return kind_; }
-  // State for checkpoints: [C or C_B state..., C_A state...].
-  void saveState(std::vector<double>& out) const;
-  void restoreState(const std::vector<double>& in, size_t& offset);
+  // State for checkpoints: [C or C_B state..., C_A state...], stateSize()
+  // doubles. saveState writes them at out and returns the end; restoreState
+  // reads them from in and returns the end. Neither allocates.
+  std::size_t stateSize() const { return c_.state().size() + ca_.state().size(); }
+  double* saveState(double* out) const;
+  const double* restoreState(const double* in);
 
  private:
   TorqueController kind_ = TorqueController::TwoDof;

@@ -2,6 +2,7 @@
 // discretisation for controllers running at a fixed rate.
 #pragma once
 
+#include <algorithm>
 #include <complex>
 #include <string>
 #include <vector>
@@ -64,6 +65,11 @@ class DiscreteSystem {
   void reset() { std::fill(state_.begin(), state_.end(), 0.0); }
   const std::vector<double>& state() const { return state_; }
   void setState(const std::vector<double>& s);
+  // Reads state().size() doubles from s (no allocation); returns the end.
+  const double* setState(const double* s) {
+    std::copy(s, s + state_.size(), state_.begin());
+    return s + state_.size();
+  }
 
  private:
   std::vector<double> b_, a_;      // normalised: a_[0] = 1 (descending powers of z^-1)

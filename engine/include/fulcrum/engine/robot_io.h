@@ -5,6 +5,7 @@
 // any robot that can fill a SensorReadings and act on a Commands.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -45,9 +46,16 @@ class Controller {
   virtual ~Controller() = default;
   // Called at the control rate; writes commands in place (no allocation please).
   virtual void update(const SensorReadings& sensors, Commands& commands) = 0;
-  // Internal state for checkpoints and state hashes (default: stateless).
-  virtual void saveState(std::vector<double>& out) const { out.clear(); }
-  virtual void restoreState(const std::vector<double>&) {}
+  // Internal state for checkpoints, the flat state and state hashes (default:
+  // stateless). stateSize() is the number of doubles; saveState writes exactly
+  // that many into `out` and restoreState reads as many from `in`. The World
+  // calls saveState at every step (to undo a diverged step) and from its const
+  // queries (stateSize, getState, stateHash), so saveState and stateSize must
+  // not change the controller and must not allocate; the size must not change
+  // while the controller is registered.
+  virtual std::size_t stateSize() const { return 0; }
+  virtual void saveState(double* out) const { (void)out; }
+  virtual void restoreState(const double* in) { (void)in; }
 };
 
 // What a controller needs to know of the robot besides its Model.

@@ -143,6 +143,7 @@ struct ScenarioSpec {
   InertiaPolicy inertia_policy;
   // physics + sensors
   sim::WorldConfig config;
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // physics.gravity [m/s^2], world axes (the model's)
   double duration = 5.0;             // [s]
   long steps = 0;                    // planned physics steps: stepsFor(duration, dt)
   GroundSpec ground;
@@ -200,8 +201,9 @@ class ScenarioController : public sim::Controller {
                      const std::optional<control::BalanceControllerConfig>& balance,
                      const std::optional<MotionSpec>& motion, const VecX& q0);
   void update(const sim::SensorReadings& sensors, sim::Commands& commands) override;
-  void saveState(std::vector<double>& out) const override;
-  void restoreState(const std::vector<double>& in) override;
+  std::size_t stateSize() const override;
+  void saveState(double* out) const override;
+  void restoreState(const double* in) override;
   const control::BalanceController* balance() const { return balance_.get(); }
 
  private:
@@ -253,7 +255,8 @@ class Runner {
   const std::vector<int>& externalBodies() const { return ext_bodies_; }
   const std::vector<std::string>& externalNames() const { return ext_names_; }
 
-  // Back to the initial state (step 0).
+  // Back to the initial state (step 0), the scenario controller's included;
+  // drops the pending pushes and an open step1.
   void reset();
   // One physics step with the scenario's pushes; lastExternal() has them.
   // Diverged: the message is in lastError(). Never throws, never allocates.
@@ -317,6 +320,7 @@ class Runner {
   std::vector<int> ext_bodies_;
   std::vector<std::string> ext_names_;
   bool external_control_ = false;
+  sim::SimState initial_;            // the state after construction (reset() restores it)
   void applyPushes();
   struct Push {
     long first = 0, end = 1;

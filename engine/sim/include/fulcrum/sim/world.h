@@ -135,16 +135,25 @@ class World {
 
   // A controller called by step() at the control rate (nullptr: none; the
   // commands then stay what the embedder set, see step1/step2).
-  void setController(Controller* c) { controller_ = c; }
+  // Its state (Controller::stateSize/saveState) is part of the flat state,
+  // the hash and checkpoints.
+  void setController(Controller* c);
 
-  // Sets q, v (validated: sizes, finite, unit quaternion) and t = 0, step = 0.
-  // Throws std::invalid_argument naming the entry.
+  // Sets q, v (validated: sizes, finite, unit quaternion) and t = 0, step = 0;
+  // drops pending external wrenches and an open step1 (as restore and setState:
+  // afterwards the future depends only on the state and the inputs given from
+  // then on). A registered controller keeps its own state (restore() a saved
+  // SimState to put it back too). Throws std::invalid_argument naming the entry.
   void reset(const VecX& q, const VecX& v);
 
   // One physics step: step1(), the controller's update when one is due, step2().
   // On divergence returns StepStatus::Diverged with the message in lastError()
-  // (q, v and t are left at the last good step). Never throws, never allocates
-  // (but for the message of a divergence).
+  // and the whole state left at the last good step: getState() and stateHash()
+  // are what they were before the step (step1's contact anchors and statuses,
+  // held sensors and noise draws, the controller's update and commands are
+  // undone; with step1/step2, so are the commands written between them). The
+  // external wrenches stay pending. Never throws, never allocates (but for the
+  // message of a divergence).
   [[nodiscard]] StepStatus step();
   // step(), throwing SimulationError on divergence.
   void stepOrThrow();
@@ -197,8 +206,8 @@ class World {
   //   controller state[nc] (the registered controller's saveState()).
   // Every entry is a double that holds its value exactly (integers < 2^53).
   std::size_t stateSize() const;
-  // Writes stateSize() doubles. Does not allocate when the controller's state
-  // fits the reserved scratch (256 doubles).
+  // Writes stateSize() doubles. const and allocation-free (the controller
+  // writes its state into `out`).
   void getState(double* out) const;
   // Reads stateSize() doubles; validates like restore(). On failure returns
   // false with the message in lastError() and leaves the state unchanged.
@@ -212,7 +221,8 @@ class World {
 
   // External inputs (from another tool): a wrench on a body for the next step,
   // world axes about the body's origin (as the engine's fext; forceAtOffset
-  // builds one from a force at a point). Cleared after each step.
+  // builds one from a force at a point). Cleared after each successful step and
+  // by reset, restore and setState; kept by a diverged step.
   void applyExternalWrench(int body, const Force& f);
 
  private:
@@ -229,6 +239,11 @@ class World {
   void readSensors();
   void addSensorNoise();
   void clearSensors();
+  // Drops the inputs pending for the next step (external wrenches, an open step1):
+  // after reset, restore and setState the future depends on the state alone.
+  void clearInputs();
+  // Puts back what step1() and the controller changed (a diverged step).
+  void undoStep();
   void computeActuatorTorques(const VecX& q, const VecX& v);
   void integrate(const VecX& q, const VecX& vdt, VecX& out) const;
   bool checkState();  // false (error_ set) on divergence
@@ -258,8 +273,10 @@ class World {
   VecX tau_;
   // RK4 / integration scratch.
   VecX q1_, v1_, a1_, a2_, a3_, a4_, v2_, v3_, v4_, vavg_, qtmp_;
-  mutable std::vector<double> ctrl_scratch_;
   SimState scratch_;                     // setState()'s preallocated reading buffer
+  SimState backup_;                      // what step1() saw (contact, commands, rng, sensors,
+                                         // controller): restored when the step diverges
+  Controller* backup_controller_ = nullptr;  // the controller whose state backup_ holds
   bool step1_done_ = false;              // step1() ran for the current state
   std::string error_;                    // message of the last divergence / setState failure
 };
