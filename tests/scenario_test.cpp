@@ -710,13 +710,14 @@ TEST(ScenarioGravity, TheWorldFallsWithTheScenarioGravity) {
 // static depth M (-g . n) / (N k), so the normal springs barely move at the start.
 TEST(ScenarioSettle, SettleOnATiltedGroundStartsAtTheStaticDepth) {
   namespace sc = fulcrum::scenario;
-  // free_body.urdf: 2 kg, CoM at (0.1, -0.05, 0.2); a 3 x 3 sole centred under it,
+  // free_body.urdf: 2 kg, CoM at (0.1, -0.05, 0.2); a 0.6 x 0.3 m 3 x 3 sole centred
+  // under it (wide enough that the tilt the slope's moment causes lifts no point),
   // on a static ground tilted 20 deg about y, the body tilted with it (mu 0.8 holds it).
   const std::string text = "robot: {urdf: " + std::string(FULCRUM_SOURCE_DIR) + "/tests/data/cli/free_body.urdf}\n"
                            "physics: {duration: 0.2}\n"
                            "ground: {kind: static, pose: {rpy_deg: [0, 20, 0]}}\n"
-                           "contact: {soles: [{name: s, frame: body, placement: {position: [0.1, -0.05, 0]}, length: 0.2, "
-                           "width: 0.1, grid: [3, 3]}]}\n"
+                           "contact: {soles: [{name: s, frame: body, placement: {position: [0.1, -0.05, 0]}, length: 0.6, "
+                           "width: 0.3, grid: [3, 3]}]}\n"
                            "initial: {base: {rpy_deg: [0, 20, 0]}, settle: true}\n";
   sc::Runner r(sc::parseScenarioText(text, "tilted.yaml", "."));
   const fulcrum::Vec3 n = fulcrum::sim::rpyToMatrix(fulcrum::Vec3(0, 20, 0) * M_PI / 180.0).col(2);
@@ -736,6 +737,7 @@ TEST(ScenarioSettle, SettleOnATiltedGroundStartsAtTheStaticDepth) {
               "centre along the normal in 0.2 s: %.3g m\n",
               depth, -z0, worst);
   EXPECT_NEAR(-z0, depth, 1e-9 * depth);
-  // The old settle (M g / (N k), no cos) started 6.6 um (6.4 % of the depth) too deep.
-  EXPECT_LT(worst, 0.01 * depth);
+  // Measured 1.1e-10 m. The old settle (M g / (N k), no cos) started 6.6 um
+  // (6.4 % of the depth) too deep, and the sole bounced by about that much.
+  EXPECT_LT(worst, 1e-3 * depth);
 }
