@@ -385,7 +385,7 @@ PYBIND11_MODULE(_fulcrum, m) {
             if (g.ndim() != 1 || g.shape(0) != 3) throw Error("gravity: expected 3 numbers [x, y, z] in m/s^2");
             for (int k = 0; k < 3; ++k)
               if (!std::isfinite(g.data()[k])) throw Error("gravity[" + std::to_string(k) + "] is not finite");
-            x.gravity = Vec3(g.data()[0], g.data()[1], g.data()[2]);
+            x.gravity = fulcrum::Vec3(g.data()[0], g.data()[1], g.data()[2]);
           },
           "Gravity [m/s^2], world axes, for the algorithms (a Simulation's is its scenario's physics.gravity).")
       .def("joint_q_index", [](const Model& x, const std::string& n) { return x.jointQ(jointIndex(x, n)); }, py::arg("name"),
