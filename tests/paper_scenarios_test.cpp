@@ -48,8 +48,8 @@ TEST(PaperScenarios, MovingFloorTwoDofRealisesTheTorqueAndKeepsTheFootDown) {
   EXPECT_EQ(two.at("duration_s").get<double>(), 5.0);
   EXPECT_FALSE(two.at("fell").get<bool>());
   EXPECT_EQ(metric(two, "foot_lift_time_s"), 0.0);
-  EXPECT_GT(metric(one, "foot_lift_time_s"), 0.5);  // 1DOF: lifts at times (measured 2.86 s)
-  EXPECT_GT(metric(one, "torque_rms_error"), 3.0 * metric(two, "torque_rms_error"));  // measured 5.45 vs 1.47 N m
+  EXPECT_GT(metric(one, "foot_lift_time_s"), 0.5);  // 1DOF: lifts at times (measured 3.08 s)
+  EXPECT_GT(metric(one, "torque_rms_error"), 3.0 * metric(two, "torque_rms_error"));  // measured 5.48 vs 1.47 N m
   EXPECT_LT(metric(two, "zmp_max_offset_m"), 0.04);  // inside the 50 mm half-sole with margin
 }
 
