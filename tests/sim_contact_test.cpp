@@ -463,7 +463,7 @@ EnergyRun runInclineEnergy(double theta_deg, double seconds) {
 // At 23.6 deg (below atan 0.5 = 26.57 deg) the slab sticks and ends at the
 // anchor springs' own static deflection m g sin(theta) / (N k_t): the element
 // moved its anchors against the slip before (6.6 % short in the run,
-// 1.3 % here).
+// 1.06 % here, with an energy rise of 1.85e-4 J in one step).
 TEST(SimContact, FrictionElementEndsAtTheStaticDeflection) {
   const EnergyRun r = runInclineEnergy(23.6, 1.0);
   const double defl = 2.0 * g0 * std::sin(23.6 * M_PI / 180.0) / (4 * 2.0e4);
