@@ -287,3 +287,21 @@ def test_model_gravity_is_settable():
     with pytest.raises(fulcrum.Error, match="expected 3 numbers"):
         m.gravity = [0.0, -9.81]
     np.testing.assert_array_equal(m.gravity, [0.0, 0.0, -1.62])
+
+
+def test_a_simulations_model_refuses_gravity():
+    # s.model is the world's own model: a write would change the simulation
+    # behind its lock (the C API refuses it as well), so it is refused, and
+    # stays refused after the Simulation object is gone.
+    s = fulcrum.Simulation(str(KICK))
+    m = s.model
+    with pytest.raises(fulcrum.Error, match="read-only"):
+        m.gravity = [0.0, 0.0, -1.62]
+    np.testing.assert_array_equal(m.gravity, [0.0, 0.0, -9.81])
+    s.step(40)
+    fresh = fulcrum.Simulation(str(KICK))
+    fresh.step(40)
+    assert s.state_hash == fresh.state_hash  # the refused write changed nothing
+    del s
+    with pytest.raises(fulcrum.Error, match="read-only"):
+        m.gravity = [0.0, 0.0, -1.62]

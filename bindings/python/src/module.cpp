@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -254,6 +255,22 @@ std::string stepRunner(sc::Runner& r) {
   return e.empty() ? std::string("the simulation diverged") : e;
 }
 
+// The models owned by a Simulation's world (Simulation.model): read-only from
+// Python, as fulcrum_model_set_gravity refuses a simulation's model in C (a
+// write would change the world under its own feet, outside its lock).
+std::mutex& simModelsMutex() {
+  static std::mutex m;
+  return m;
+}
+std::set<const Model*>& simModels() {
+  static std::set<const Model*> s;
+  return s;
+}
+bool isSimModel(const Model& m) {
+  std::lock_guard<std::mutex> g(simModelsMutex());
+  return simModels().count(&m) != 0;
+}
+
 // One scenario Runner behind a per-simulation mutex: every method that reads or
 // writes the world takes it (Simulation::Lock), so two Python threads sharing a
 // simulation are serialised; step() releases the GIL while it holds the mutex.
@@ -265,7 +282,19 @@ class Simulation {
   Simulation(const std::string& path, std::optional<double> duration) {
     sc::ScenarioSpec spec = sc::loadScenario(path);
     if (duration) sc::setDuration(spec, *duration);
-    runner_ = std::make_shared<sc::Runner>(spec);
+    // The runner's model stays registered as a simulation's (read-only) until
+    // the runner is deleted, which may be after the Simulation (s.model keeps it).
+    runner_ = std::shared_ptr<sc::Runner>(new sc::Runner(spec), [](sc::Runner* r) {
+      {
+        std::lock_guard<std::mutex> g(simModelsMutex());
+        simModels().erase(&r->world().model());
+      }
+      delete r;
+    });
+    {
+      std::lock_guard<std::mutex> g(simModelsMutex());
+      simModels().insert(&runner_->world().model());
+    }
     // The world's own model, shared with the runner: the same Model for every
     // access (Data(s.model) pairs with s.model), and it keeps the runner alive
     // when it outlives the simulation. Python sees only read-only properties.
@@ -462,6 +491,9 @@ PYBIND11_MODULE(_fulcrum, m) {
       .def_property(
           "gravity", [](const Model& x) { return vectorOut(x.gravity); },
           [](Model& x, const Array& g) {
+            if (isSimModel(x))
+              throw Error("gravity: this model is a Simulation's (s.model) and is read-only; set physics.gravity "
+                          "in the scenario, or load the model with fulcrum.load_urdf to change it");
             if (g.ndim() != 1 || g.shape(0) != 3) throw Error("gravity: expected 3 numbers [x, y, z] in m/s^2");
             for (int k = 0; k < 3; ++k)
               if (!std::isfinite(g.data()[k])) throw Error("gravity[" + std::to_string(k) + "] is not finite");
