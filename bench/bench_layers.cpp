@@ -103,7 +103,11 @@ int main(int argc, char** argv) {
   k.runner = std::make_unique<scenario::Runner>(spec);
   scenario::Runner& r = *k.runner;
   k.log_path = (std::filesystem::temp_directory_path() / ("fulcrum_bench_layers_" + std::to_string(::getpid()) + ".flog")).string();
-  k.outputs = std::make_unique<scenario::RunOutputs>(r, k.log_path);
+  // signals.csv and sticks.csv stream into a scratch folder (never committed:
+  // their .tmp files go with the outputs).
+  const std::string csv_dir = k.log_path + ".d";
+  std::filesystem::create_directories(csv_dir);
+  k.outputs = std::make_unique<scenario::RunOutputs>(r, k.log_path, "", csv_dir);
   const std::vector<scenario::RunObserver*>& obs = k.outputs->observers();
   for (scenario::RunObserver* o : obs) o->onStart(r);
   for (long i = 0; i < kSettleSteps; ++i) stepOk(r.stepObserved(obs), r);
@@ -152,6 +156,7 @@ int main(int argc, char** argv) {
   k.outputs.reset();
   std::error_code ec;
   std::filesystem::remove(k.log_path, ec);
+  std::filesystem::remove_all(csv_dir, ec);
 
   const auto at = [&](const char* n) {
     const auto it = reporter.mean.find(n);

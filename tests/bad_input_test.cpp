@@ -377,8 +377,9 @@ const std::vector<FileCase> kLogCases = {
 const std::vector<FileCase> kCheckpointCases = {
     {"ckpt_empty.ckpt", {"not a Fulcrum checkpoint"}},
     {"ckpt_not_a_checkpoint.ckpt", {"not a Fulcrum checkpoint"}},
-    {"ckpt_truncated.ckpt", {"truncated checkpoint (300 bytes)"}},
-    {"ckpt_version.ckpt", {"checkpoint format version 4"}},
+    {"ckpt_truncated.ckpt", {"truncated checkpoint (304 bytes)"}},
+    {"ckpt_version.ckpt", {"checkpoint format version 3, this build reads version 4", "an older Fulcrum wrote it"}},
+    {"ckpt_run_state.ckpt", {"corrupt checkpoint: run state layout 0x0123456789abcdef, not this build's"}},
     {"ckpt_checksum.ckpt", {"checksum mismatch"}},
     {"ckpt_huge_count.ckpt", {"a count of 4611686018427387904 runs past the end"}},
     {"ckpt_negative_step.ckpt", {"negative step"}},
@@ -450,6 +451,11 @@ TEST(BadCorpus, TheSeedsTheBadFilesComeFromAreGood) {
              kAssets);
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(out + "/run.flog"));
+  const std::string out2 = scratchFile("resumed_with_run_state");
+  r = runCli({"run", "pendulum.yaml", "--resume", seeds + "checkpoint/pendulum_run_20.ckpt", "--out", out2, "--quiet"},
+             120, kAssets);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out2 + "/summary.json"));
 }
 
 // A log larger than the reader's limit (16 GiB; a sparse file, no disk used)

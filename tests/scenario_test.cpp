@@ -369,6 +369,35 @@ TEST(ScenarioRun, SameScenarioTwiceGivesTheSameStateHash) {
   EXPECT_EQ(fulcrum::sim::hex64(r.world().stateHash()), sa["state_hash"].get<std::string>());
 }
 
+// --checkpoint-at K then --resume: the resumed run's summary.json is the
+// uninterrupted run's in every field but the wall time (the metrics'
+// accumulators and the run hash travel in the checkpoint), at a K between
+// controller ticks, before a push and after a fall.
+TEST(ScenarioRun, ResumedRunSummaryEqualsTheUninterruptedOne) {
+  struct Case {
+    std::string file, duration;
+    long k;
+  };
+  const std::vector<Case> cases = {{kScenarios + "pendulum_moving_floor_2dof.yaml", "0.5", 901},
+                                   {kData + "humanoid_stand.yaml", "0.3", 601},
+                                   {kData + "pendulum_drop.yaml", "0.2", 700}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string full = scratchFile("resume_full"), first = scratchFile("resume_first"),
+                      second = scratchFile("resume_second"), ck = scratchFile("resume.ckpt");
+    runScenario(c.file, full, {"--duration", c.duration});
+    runScenario(c.file, first, {"--duration", c.duration, "--checkpoint-at", std::to_string(c.k), "--checkpoint", ck});
+    runScenario(c.file, second, {"--duration", c.duration, "--resume", ck});
+    nlohmann::json a = readJson(full + "/summary.json"), b = readJson(second + "/summary.json");
+    ASSERT_TRUE(a.contains("wall_time_s") && b.contains("wall_time_s"));
+    a.erase("wall_time_s");
+    b.erase("wall_time_s");
+    ASSERT_EQ(a.size(), b.size());
+    for (auto it = a.begin(); it != a.end(); ++it) EXPECT_EQ(it.value(), b[it.key()]) << "summary.json: " << it.key();
+    EXPECT_EQ(b["first_step"], 1);
+  }
+}
+
 TEST(ScenarioRun, ReplayOfTheLogIsIdentical) {
   const std::string out = scratchFile("replay");
   runScenario(kScenarios + "pendulum_moving_floor_2dof.yaml", out, {"--duration", "0.3"});

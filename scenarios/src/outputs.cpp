@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -25,8 +26,6 @@ using sim::shortest;
 
 namespace {
 
-Transform solePose(const Model& m, const Data& d, const sim::SoleSpec& s) { return d.oMf[m.frameIndex(s.frame)] * s.placement; }
-
 // URDF roll-pitch-yaw of a rotation (R = Rz(yaw) Ry(pitch) Rx(roll)).
 Vec3 rpyOf(const Mat3& R) {
   return Vec3(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0)));
@@ -36,15 +35,18 @@ double cross2(const Vec3& o, const Vec3& a, const Vec3& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Convex hull (monotone chain) of points in the xy plane, counter-clockwise.
-void hull(std::vector<Vec3>& pts, std::vector<Vec3>& out) {
+// Convex hull (monotone chain) of points in the xy plane, counter-clockwise,
+// into `out`; `scratch` is working space. Neither allocates once their
+// capacities hold 2 x pts.size() + 1 points.
+void hull(std::vector<Vec3>& pts, std::vector<Vec3>& scratch, std::vector<Vec3>& out) {
   std::sort(pts.begin(), pts.end(), [](const Vec3& a, const Vec3& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   out.clear();
   if (pts.size() < 3) {
-    out = pts;
+    out.assign(pts.begin(), pts.end());
     return;
   }
-  std::vector<Vec3> h(2 * pts.size());
+  std::vector<Vec3>& h = scratch;
+  h.resize(2 * pts.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     while (k >= 2 && cross2(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
@@ -54,8 +56,7 @@ void hull(std::vector<Vec3>& pts, std::vector<Vec3>& out) {
     while (k >= t && cross2(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
     h[k++] = pts[i - 1];
   }
-  h.resize(k - 1);
-  out = h;
+  out.assign(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(k - 1));
 }
 
 bool insideHull(const std::vector<Vec3>& h, const Vec3& p) {
@@ -67,19 +68,58 @@ bool insideHull(const std::vector<Vec3>& h, const Vec3& p) {
 
 bool wants(const OutputSpec& o, const char* g) { return std::find(o.signals.begin(), o.signals.end(), g) != o.signals.end(); }
 
-// ',' and the shortest round-trip text of x (as io::shortest), without a
-// temporary string.
-void csvAppend(std::string& out, double x) {
-  if (!std::isfinite(x)) {
-    out += ',';
-    out += shortest(x);
+// The shortest round-trip text of x (as sim::shortest) appended to `out`,
+// without a temporary string: no allocation while `out` has the capacity.
+void appendNumber(std::string& out, double x) {
+  if (std::isnan(x)) {
+    out += "nan";
+    return;
+  }
+  if (std::isinf(x)) {
+    out += x > 0 ? "inf" : "-inf";
     return;
   }
   char b[40];
-  b[0] = ',';
-  const auto r = std::to_chars(b + 1, b + sizeof b, x);
+  const auto r = std::to_chars(b, b + sizeof b, x);
   out.append(b, r.ptr);
 }
+void appendInt(std::string& out, long x) {
+  char b[24];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  out.append(b, r.ptr);
+}
+// ',' then the number.
+void csvAppend(std::string& out, double x) {
+  out += ',';
+  appendNumber(out, x);
+}
+
+// A CSV file written row by row as the run goes: "<path>.tmp", renamed to
+// path by commit() (sim::AtomicFile). A run that stops without commit()
+// leaves no file under path. row() is the reusable line buffer; write()
+// sends it without allocating (the buffer and the file's keep their capacity).
+class CsvStream {
+ public:
+  void open(const std::string& path, std::size_t row_capacity) {
+    file_.emplace(path);
+    row_.reserve(row_capacity);
+  }
+  bool isOpen() const { return file_.has_value(); }
+  std::string& row() {
+    row_.clear();
+    return row_;
+  }
+  void write() { file_->write(row_.data(), row_.size()); }
+  void writeText(const std::string& text) { file_->write(text.data(), text.size()); }
+  void commit() {
+    if (file_) file_->commit();
+  }
+  const std::string& path() const { return file_->path(); }
+
+ private:
+  std::optional<sim::AtomicFile> file_;
+  std::string row_;
+};
 
 class Progress {
  public:
@@ -90,11 +130,14 @@ class Progress {
     const double wall = std::chrono::duration<double>(now - t0_).count();
     if (wall < 2.0 || std::chrono::duration<double>(now - last_).count() < 0.1) return;
     last_ = now;
-    const int width = 30, filled = static_cast<int>(frac * width);
+    constexpr int width = 30;
+    const int filled = std::clamp(static_cast<int>(frac * width), 0, width);
+    char bar[width + 1];
+    std::fill(bar, bar + filled, '#');
+    bar[filled] = '\0';
     char buf[160];
-    std::snprintf(buf, sizeof buf, "\r[%-*s] %3d%%  t = %.2f / %.2f s  (%.0f s)", width,
-                  std::string(static_cast<std::size_t>(std::clamp(filled, 0, width)), '#').c_str(),
-                  static_cast<int>(frac * 100), t, total, wall);
+    std::snprintf(buf, sizeof buf, "\r[%-*s] %3d%%  t = %.2f / %.2f s  (%.0f s)", width, bar, static_cast<int>(frac * 100), t,
+                  total, wall);
     std::cerr << buf << std::flush;
     drawn_ = true;
   }
@@ -115,7 +158,12 @@ bool isTick(const Runner& r, long k) { return k % r.world().config().control_eve
 // tick (shared by the CSV, the sticks and the metrics).
 class TickKinematics : public RunObserver {
  public:
-  explicit TickKinematics(const Runner& r) : d(r.world().model()) {}
+  explicit TickKinematics(const Runner& r) : d(r.world().model()) {
+    const std::size_t n = 4 * r.supportSoles().size();
+    corners_.reserve(n);
+    poly_.reserve(2 * n + 1);
+    scratch_.reserve(2 * n + 1);
+  }
   void onStart(const Runner& r) override {
     const sim::World& w = r.world();
     compute(r, r.initialQ(), r.initialV());
@@ -146,25 +194,24 @@ class TickKinematics : public RunObserver {
       const sim::SoleSpec& sp = soles[k].spec;
       const Transform X = solePose(m, d, sp);
       c += X.p;
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b) corners_.push_back(X.actPoint(Vec3((a - 0.5) * sp.length, (b - 0.5) * sp.width, 0.0)));
+      for (int corner = 0; corner < 4; ++corner) corners_.push_back(soleCorner(X, sp, corner));
     }
     c /= static_cast<double>(std::max<std::size_t>(1, r.supportSoles().size()));
     support_centre = c;
     com = d.com;
     L = angularMomentumAbout(d, c);
     rG = d.com - c;
-    hull(corners_, poly_);
+    hull(corners_, scratch_, poly_);
     inside = insideHull(poly_, d.com);
     com_offset = std::hypot(d.com.x() - c.x(), d.com.y() - c.y());
   }
-  std::vector<Vec3> corners_, poly_;
+  std::vector<Vec3> corners_, poly_, scratch_;
 };
 
-// signals.csv: one row per controller tick.
+// signals.csv: one row per controller tick, written as the run goes.
 class SignalsCsv : public RunObserver {
  public:
-  SignalsCsv(const Runner& r, const TickKinematics& kin) : kin_(kin) {
+  SignalsCsv(const Runner& r, const TickKinematics& kin, std::string path) : kin_(kin), path_(std::move(path)) {
     const OutputSpec& out = r.spec().outputs;
     bal_ = r.controller().balance();
     g_torque_ = wants(out, "torque") && bal_;
@@ -176,9 +223,26 @@ class SignalsCsv : public RunObserver {
     g_joints_ = wants(out, "joints");
   }
   void onStart(const Runner& r) override {
+    if (path_.empty()) return;
+    const std::string head = header(r);
+    const std::size_t columns = static_cast<std::size_t>(std::count(head.begin(), head.end(), ',')) + 1;
+    out_.open(path_, 32 * columns + 64);  // a number is at most 24 characters and its comma
+    out_.writeText(head);
+  }
+  void onStep(const Runner& r) override {
+    if (!out_.isOpen()) return;
+    const long k = r.world().state().step - 1;  // the step that started at the tick
+    if (!isTick(r, k)) return;
+    writeRow(r, k);
+  }
+  void onFinish(const Runner&, const std::string&) override { out_.commit(); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string header(const Runner& r) const {
     const Model& m = r.world().model();
     const auto& soles = r.world().contact().soles();
-    text = "t";
+    std::string text = "t";
     if (g_torque_)
       for (int k : r.supportSoles()) {
         const std::string& n = soles[k].spec.name;
@@ -198,129 +262,144 @@ class SignalsCsv : public RunObserver {
     if (g_base_) text += ",base_x,base_y,base_z,base_roll,base_pitch,base_yaw";
     if (g_joints_)
       for (int j = 0; j < m.njoints; ++j) text += ",q." + m.joint_names[j];
-    text += "\n";
+    return text + "\n";
   }
-  void onStep(const Runner& r) override {
+  // One row into the stream's reusable buffer: no allocation.
+  void writeRow(const Runner& r, long k) {
     const sim::World& w = r.world();
-    const long k = w.state().step - 1;  // the step that started at the tick
-    if (!isTick(r, k)) return;
     const Model& m = w.model();
     const auto& soles = w.contact().soles();
     const auto& wr = w.soleWrenches();
     const sim::SensorReadings& sens = w.sensors();
     const Data& d = kin_.d;
     const double t = static_cast<double>(k) * w.config().dt;
-    row_ = shortest(t);
+    std::string& row = out_.row();
+    appendNumber(row, t);
     if (g_torque_) {
       const control::BalanceSnapshot& snap = bal_->last();
       for (std::size_t f = 0; f < r.supportSoles().size(); ++f) {
-        csvAppend(row_, snap.foot_tau_desired[f].x());
-        csvAppend(row_, snap.foot_tau_desired[f].y());
-        csvAppend(row_, snap.foot_tau_measured[f].x());
-        csvAppend(row_, snap.foot_tau_measured[f].y());
+        csvAppend(row, snap.foot_tau_desired[f].x());
+        csvAppend(row, snap.foot_tau_desired[f].y());
+        csvAppend(row, snap.foot_tau_measured[f].x());
+        csvAppend(row, snap.foot_tau_measured[f].y());
       }
     }
     if (g_zmp_)
       for (std::size_t s = 0; s < soles.size(); ++s) {
         const sim::ForceTorqueReading& ft = sens.ft[s];
-        csvAppend(row_, ft.valid_zmp ? ft.zmp_sole.x() : 0.0);
-        csvAppend(row_, ft.valid_zmp ? ft.zmp_sole.y() : 0.0);
-        row_ += ft.valid_zmp ? ",1" : ",0";
-        csvAppend(row_, ft.normal_force);
-        row_ += ',';
-        row_ += std::to_string(wr[s].points_in_contact);
+        csvAppend(row, ft.valid_zmp ? ft.zmp_sole.x() : 0.0);
+        csvAppend(row, ft.valid_zmp ? ft.zmp_sole.y() : 0.0);
+        row += ft.valid_zmp ? ",1" : ",0";
+        csvAppend(row, ft.normal_force);
+        row += ',';
+        appendInt(row, wr[s].points_in_contact);
       }
     if (g_angle_) {
       Transform X_WG;
       Motion vg;
       r.ground()->evaluate(t, X_WG, vg);
       const Vec3 g = rpyOf(X_WG.R);
-      csvAppend(row_, g.x());
-      csvAppend(row_, g.y());
+      csvAppend(row, g.x());
+      csvAppend(row, g.y());
       for (const auto& s : soles) {
         const Vec3 a = rpyOf(solePose(m, d, s.spec).R);
-        csvAppend(row_, a.x());
-        csvAppend(row_, a.y());
+        csvAppend(row, a.x());
+        csvAppend(row, a.y());
       }
     }
     if (g_mom_) {
-      for (int i = 0; i < 3; ++i) csvAppend(row_, kin_.L[i]);
-      for (int i = 0; i < 3; ++i) csvAppend(row_, kin_.rG[i]);
-      csvAppend(row_, bal_ ? bal_->last().tau_desired.x() : 0.0);
-      csvAppend(row_, bal_ ? bal_->last().tau_desired.y() : 0.0);
+      for (int i = 0; i < 3; ++i) csvAppend(row, kin_.L[i]);
+      for (int i = 0; i < 3; ++i) csvAppend(row, kin_.rG[i]);
+      csvAppend(row, bal_ ? bal_->last().tau_desired.x() : 0.0);
+      csvAppend(row, bal_ ? bal_->last().tau_desired.y() : 0.0);
     }
     if (g_com_)
-      for (int i = 0; i < 3; ++i) csvAppend(row_, kin_.com[i]);
+      for (int i = 0; i < 3; ++i) csvAppend(row, kin_.com[i]);
     if (g_base_) {
       const Vec3 rpy = rpyOf(d.oMi[0].R);
-      for (int i = 0; i < 3; ++i) csvAppend(row_, d.oMi[0].p[i]);
-      for (int i = 0; i < 3; ++i) csvAppend(row_, rpy[i]);
+      for (int i = 0; i < 3; ++i) csvAppend(row, d.oMi[0].p[i]);
+      for (int i = 0; i < 3; ++i) csvAppend(row, rpy[i]);
     }
     if (g_joints_)
-      for (int j = 0; j < m.njoints; ++j) csvAppend(row_, sens.q[j]);
-    row_ += '\n';
-    text += row_;
+      for (int j = 0; j < m.njoints; ++j) csvAppend(row, sens.q[j]);
+    row += '\n';
+    out_.write();
   }
 
-  std::string text;
-
- private:
   const TickKinematics& kin_;
+  std::string path_;
+  CsvStream out_;
   const control::BalanceController* bal_ = nullptr;
   bool g_torque_, g_zmp_, g_angle_, g_mom_, g_com_, g_base_, g_joints_;
-  std::string row_;
 };
 
-// sticks.csv: the bodies, frames, soles and ground every sticks_every seconds (on ticks).
+// sticks.csv: the bodies, frames, soles and ground every sticks_every seconds
+// (on ticks), written as the run goes.
 class Sticks : public RunObserver {
  public:
-  Sticks(const Runner& r, const TickKinematics& kin) : kin_(kin) {
+  Sticks(const Runner& r, const TickKinematics& kin, std::string path) : kin_(kin), path_(std::move(path)) {
     const double every = r.spec().outputs.sticks_every;
     every_ = every > 0 ? std::max(1L, stepsFor(every, r.world().config().dt)) : 0;
   }
-  bool enabled() const { return every_ > 0; }
+  bool enabled() const { return every_ > 0 && !path_.empty(); }
+  void onStart(const Runner& r) override {
+    if (!enabled()) return;
+    // The longest name of a row bounds its length.
+    const Model& m = r.world().model();
+    std::size_t name = 16;
+    for (const std::string& n : m.body_names) name = std::max(name, n.size());
+    for (const Frame& f : m.frames) name = std::max(name, f.name.size());
+    for (const auto& s : r.world().contact().soles()) name = std::max(name, s.spec.name.size());
+    out_.open(path_, 2 * name + 4 * 32 + 32);
+    out_.writeText("t,kind,name,parent,x,y,z\n");
+  }
   void beforeStep(const Runner& r) override {
     const sim::World& w = r.world();
     const long k = w.state().step;
-    if (every_ == 0 || !isTick(r, k) || k % every_ != 0) return;
+    if (!enabled() || !isTick(r, k) || k % every_ != 0) return;
     const Model& m = w.model();
     const Data& d = kin_.d;
-    const std::string ts = shortest(w.state().t);
-    for (int b = 0; b < m.nb; ++b) {
-      const Vec3& p = d.oMi[b].p;
-      text += ts + ",body," + m.body_names[b] + "," + (m.parent[b] >= 0 ? m.body_names[m.parent[b]] : "") + "," +
-              shortest(p.x()) + "," + shortest(p.y()) + "," + shortest(p.z()) + "\n";
-    }
+    const double t = w.state().t;
+    for (int b = 0; b < m.nb; ++b)
+      writeRow(t, "body", m.body_names[b], m.parent[b] >= 0 ? m.body_names[m.parent[b]] : kNone, d.oMi[b].p);
     for (const Frame& f : m.frames) {
       // Welded links and extra frames (sensor frames, tips), not the bodies themselves.
       if (f.body < 0 || f.name == m.body_names[f.body]) continue;
-      const Vec3 p = d.oMi[f.body].actPoint(f.placement.p);
-      text += ts + ",frame," + f.name + "," + m.body_names[f.body] + "," + shortest(p.x()) + "," + shortest(p.y()) + "," +
-              shortest(p.z()) + "\n";
+      writeRow(t, "frame", f.name, m.body_names[f.body], d.oMi[f.body].actPoint(f.placement.p));
     }
     for (const auto& s : w.contact().soles()) {
       const Transform X = solePose(m, d, s.spec);
-      for (int c = 0; c < 4; ++c) {
-        const int a = c == 1 || c == 2, b = c >= 2;
-        const Vec3 p = X.actPoint(Vec3((a - 0.5) * s.spec.length, (b - 0.5) * s.spec.width, 0.0));
-        text += ts + ",sole," + s.spec.name + "," + std::to_string(c) + "," + shortest(p.x()) + "," + shortest(p.y()) + "," +
-                shortest(p.z()) + "\n";
-      }
+      for (int c = 0; c < 4; ++c) writeRow(t, "sole", s.spec.name, kCorner[c], soleCorner(X, s.spec, c));
     }
     Transform X_WG;
     Motion vg;
-    r.ground()->evaluate(w.state().t, X_WG, vg);
-    for (int a = 0; a < 3; ++a) {
-      const Vec3 p = a == 0 ? X_WG.p : Vec3(X_WG.p + X_WG.R.col(a - 1));
-      text += ts + ",ground," + (a == 0 ? "origin" : a == 1 ? "x_axis" : "y_axis") + ",," + shortest(p.x()) + "," +
-              shortest(p.y()) + "," + shortest(p.z()) + "\n";
-    }
+    r.ground()->evaluate(t, X_WG, vg);
+    writeRow(t, "ground", kOrigin, kNone, X_WG.p);
+    writeRow(t, "ground", kXAxis, kNone, X_WG.p + X_WG.R.col(0));
+    writeRow(t, "ground", kYAxis, kNone, X_WG.p + X_WG.R.col(1));
   }
-
-  std::string text = "t,kind,name,parent,x,y,z\n";
+  void onFinish(const Runner&, const std::string&) override { out_.commit(); }
+  const std::string& path() const { return path_; }
 
  private:
+  void writeRow(double t, const char* kind, const std::string& name, const std::string& parent, const Vec3& p) {
+    std::string& row = out_.row();
+    appendNumber(row, t);
+    row += ',';
+    row += kind;
+    row += ',';
+    row += name;
+    row += ',';
+    row += parent;
+    for (int i = 0; i < 3; ++i) csvAppend(row, p[i]);
+    row += '\n';
+    out_.write();
+  }
+  inline static const std::string kNone, kOrigin = "origin", kXAxis = "x_axis", kYAxis = "y_axis";
+  inline static const std::string kCorner[4] = {"0", "1", "2", "3"};
   const TickKinematics& kin_;
+  std::string path_;
+  CsvStream out_;
   long every_ = 0;
 };
 
@@ -412,6 +491,49 @@ class Metrics : public RunObserver {
     return m;
   }
 
+  // The accumulators as checkpoint words (sim::Checkpoint::run_state, docs/logs.md):
+  // a resumed run continues them, so its summary is the uninterrupted run's.
+  std::vector<std::uint64_t> save() const {
+    auto d = [](double x) { return std::bit_cast<std::uint64_t>(x); };
+    auto i = [](long x) { return static_cast<std::uint64_t>(x); };
+    return {kRunStateTag, run_hash, i(ticks), fell ? 1u : 0u, fellCode(), window ? 1u : 0u, inside_all ? 1u : 0u,
+            d(fell_time), d(window_end), d(err2), d(des2), d(zmp_max), d(com_max), d(min_base), d(L2), d(airborne),
+            i(err_n), i(lift_steps), i(window_ticks)};
+  }
+  // Continues from saved words; throws ScenarioError (source: the checkpoint) when they are not save()'s.
+  void restore(const std::vector<std::uint64_t>& w, const std::string& source) {
+    auto bad = [&](const std::string& why) { throw ScenarioError(source + ": corrupt checkpoint: run state " + why); };
+    if (w.size() != kRunStateWords)
+      bad("of " + std::to_string(w.size()) + " words, not the " + std::to_string(kRunStateWords) + " of this build's metrics");
+    if (w[0] != kRunStateTag) bad("layout " + sim::hex64(w[0]) + ", not this build's " + sim::hex64(kRunStateTag));
+    for (std::size_t k : {3u, 5u, 6u})
+      if (w[k] > 1) bad("flag " + std::to_string(k) + " is not 0 or 1");
+    if (w[4] >= std::size(kFellReasons) || (w[3] == 1) != (w[4] != 0)) bad("has an unknown fall reason");
+    auto d = [](std::uint64_t x) { return std::bit_cast<double>(x); };
+    auto i = [&](std::uint64_t x) {
+      if (x > static_cast<std::uint64_t>(kMaxSteps)) bad("has a count beyond the largest plan");
+      return static_cast<long>(x);
+    };
+    run_hash = w[1];
+    ticks = i(w[2]);
+    fell = w[3] == 1;
+    fell_reason = fell ? kFellReasons[w[4]] : "";
+    window = w[5] == 1;
+    inside_all = w[6] == 1;
+    fell_time = d(w[7]);
+    window_end = d(w[8]);
+    err2 = d(w[9]);
+    des2 = d(w[10]);
+    zmp_max = d(w[11]);
+    com_max = d(w[12]);
+    min_base = d(w[13]);
+    L2 = d(w[14]);
+    airborne = d(w[15]);
+    err_n = i(w[16]);
+    lift_steps = i(w[17]);
+    window_ticks = i(w[18]);
+  }
+
   std::uint64_t run_hash = sim::kFnvOffset;
   long ticks = 0;
   bool fell = false, window = true;
@@ -419,6 +541,14 @@ class Metrics : public RunObserver {
   double fell_time = -1.0, window_end = -1.0;
 
  private:
+  static constexpr std::uint64_t kRunStateTag = 0x314D5452554E5246ULL;  // "FRNURTM1": the layout of save()
+  static constexpr std::size_t kRunStateWords = 19;
+  static constexpr const char* kFellReasons[] = {"", "airborne", "com_height", "diverged"};
+  std::uint64_t fellCode() const {
+    for (std::size_t k = 1; k < std::size(kFellReasons); ++k)
+      if (fell_reason == kFellReasons[k]) return k;
+    return 0;
+  }
   void fall(const char* why, double t) {
     fell = true;
     fell_reason = why;
@@ -432,10 +562,11 @@ class Metrics : public RunObserver {
   bool inside_all = true;
 };
 
-// Writes a checkpoint after step K.
+// Writes a checkpoint after step K, with the metrics' accumulators (after the
+// metrics have seen step K: it comes after them in the observers).
 class CheckpointAt : public RunObserver {
  public:
-  CheckpointAt(long k, std::string path) : k_(k), path_(std::move(path)) {}
+  CheckpointAt(long k, std::string path, const Metrics& metrics) : k_(k), path_(std::move(path)), metrics_(metrics) {}
   void onStart(const Runner& r) override { maybe(r); }
   void onStep(const Runner& r) override { maybe(r); }
   bool written = false;
@@ -443,11 +574,14 @@ class CheckpointAt : public RunObserver {
  private:
   void maybe(const Runner& r) {
     if (written || r.stepCount() != k_) return;
-    sim::writeCheckpoint(path_, r.checkpoint());
+    sim::Checkpoint ck = r.checkpoint();
+    ck.run_state = metrics_.save();
+    sim::writeCheckpoint(path_, ck);
     written = true;
   }
   long k_;
   std::string path_;
+  const Metrics& metrics_;
 };
 
 class ProgressObserver : public RunObserver {
@@ -466,11 +600,14 @@ class ProgressObserver : public RunObserver {
 }  // namespace
 
 struct RunOutputs::Impl {
-  Impl(const Runner& r, const std::string& log_path, const std::string& start_checkpoint, bool signals = true)
-      : kin(r), csv(r, kin), sticks(r, kin), metrics(kin) {
-    // Without the signals (a sweep's variant), the CSV texts are not built:
-    // the observers only read the runner, so the metrics are the same.
-    if (signals) observers = {&kin, &sticks, &csv, &metrics};
+  Impl(const Runner& r, const std::string& log_path, const std::string& start_checkpoint, const std::string& csv_dir)
+      : kin(r),
+        csv(r, kin, csv_dir.empty() ? "" : (std::filesystem::path(csv_dir) / "signals.csv").string()),
+        sticks(r, kin, csv_dir.empty() ? "" : (std::filesystem::path(csv_dir) / "sticks.csv").string()),
+        metrics(kin) {
+    // Without a folder (a sweep's variant) there are no CSV files: the
+    // observers only read the runner, so the metrics are the same.
+    if (!csv_dir.empty()) observers = {&kin, &sticks, &csv, &metrics};
     else observers = {&kin, &metrics};
     if (!log_path.empty()) {
       log.emplace(log_path, start_checkpoint);
@@ -485,8 +622,9 @@ struct RunOutputs::Impl {
   std::vector<RunObserver*> observers;
 };
 
-RunOutputs::RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint, bool signals)
-    : impl_(std::make_unique<Impl>(r, log_path, start_checkpoint, signals)) {}
+RunOutputs::RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint,
+                       const std::string& csv_dir)
+    : impl_(std::make_unique<Impl>(r, log_path, start_checkpoint, csv_dir)) {}
 
 struct RunOutputsAccess {
   static RunOutputs::Impl& impl(RunOutputs& o) { return *o.impl_; }
@@ -494,57 +632,77 @@ struct RunOutputsAccess {
 RunOutputs::~RunOutputs() = default;
 const std::vector<RunObserver*>& RunOutputs::observers() const { return impl_->observers; }
 
+// The summary's keys in their order (docs/scenarios.md): the sweep's rows take
+// theirs from here.
+const std::vector<std::string>& summaryKeys() {
+  static const std::vector<std::string> keys = {
+      "scenario", "scenario_path", "fell", "fell_reason", "fell_time_s", "duration_s", "planned_duration_s", "steps",
+      "first_step", "controller_ticks", "state_hash", "run_hash", "wall_time_s", "error", "metrics_kind", "view",
+      "metrics", "gains", "model"};
+  return keys;
+}
+
+const std::vector<std::string>& headlineKeys(MetricsKind kind) {
+  static const std::vector<std::string> pendulum = {"torque_rms_error", "foot_lift_time_s", "zmp_max_offset_m"};
+  static const std::vector<std::string> humanoid = {"com_max_offset_m", "min_base_height_m", "angular_momentum_rms",
+                                                    "com_inside_support"};
+  return kind == MetricsKind::Pendulum ? pendulum : humanoid;
+}
+
+const std::vector<std::string>& metricKeys() {
+  static const std::vector<std::string> keys = {"torque_rms_error",   "torque_rms_desired", "foot_lift_time_s",
+                                                "zmp_max_offset_m",   "com_max_offset_m",   "com_inside_support",
+                                                "min_base_height_m",  "angular_momentum_rms", "window_end_s"};
+  return keys;
+}
+
+const std::vector<std::string>& summaryNestedKeys() {
+  static const std::vector<std::string> keys = {"gains.k_px", "gains.k_py",    "gains.k_vx",
+                                                "gains.k_vy", "model.mass_kg", "model.initial_com_height_m"};
+  return keys;
+}
+
 namespace {
 
-// runScenario (files = true) and runScenarioMetrics (files = false: no folder,
-// no CSV texts, the log only at opt.log_path).
-RunResult runWithOutputs(const ScenarioSpec& spec, const RunOptions& opt, bool files, const std::string& log_only) {
+// The start of a run: the initial state, or the checkpoint it resumes from
+// (with the metrics' accumulators when the checkpoint has them).
+struct Start {
+  long step = 0;              // the step the run starts after
+  long covered_from = 1;      // the first step the metrics and the run hash cover
+  std::string checkpoint;     // the checkpoint's bytes ("" for none)
+  std::vector<std::uint64_t> run_state;
+};
+
+Start resumeFrom(Runner& r, const std::string& resume_path) {
+  Start st;
+  if (!resume_path.empty()) {
+    const sim::Checkpoint ck = sim::readCheckpoint(resume_path);
+    r.restore(ck, resume_path);
+    st.checkpoint = sim::encodeCheckpoint(ck);
+    st.run_state = ck.run_state;
+  }
+  st.step = r.stepCount();
+  // A checkpoint without the accumulators (taken through the C API or Python)
+  // gives metrics over the steps run from it only: the summary says so.
+  if (st.run_state.empty()) st.covered_from = st.step + 1;
+  return st;
+}
+
+void makeFolder(const std::string& dir) {
   namespace fs = std::filesystem;
-  RunResult res;
-  Runner r(spec);
-  sim::World& w = r.world();
-  const Model& m = w.model();
-  const double dt = w.config().dt;
-  res.model_warnings = r.modelWarnings();
-
-  std::string start_checkpoint;
-  if (!opt.resume_path.empty()) {
-    const sim::Checkpoint ck = sim::readCheckpoint(opt.resume_path);
-    r.restore(ck, opt.resume_path);
-    start_checkpoint = sim::encodeCheckpoint(ck);
-  }
-  const long start = r.stepCount();
-
   std::error_code ec;
-  if (files) {
-    fs::create_directories(opt.out_dir, ec);
-    if (ec || !fs::is_directory(opt.out_dir, ec))
-      throw ScenarioError(opt.out_dir + ": cannot create the output folder: " + (ec ? ec.message() : "not a folder"));
-  }
-  const std::string dir = fs::path(opt.out_dir).string();
-  auto file = [&](const char* n) { return (fs::path(dir) / n).string(); };
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec))
+    throw ScenarioError(dir + ": cannot create the output folder: " + (ec ? ec.message() : "not a folder"));
+}
 
-  const std::string log_path = files ? (opt.write_log ? file("run.flog") : std::string()) : log_only;
-  RunOutputs outputs(r, log_path, start_checkpoint, files);
-  const TickKinematics& kin = RunOutputsAccess::impl(outputs).kin;
-  const SignalsCsv& csv = RunOutputsAccess::impl(outputs).csv;
-  const Sticks& sticks = RunOutputsAccess::impl(outputs).sticks;
-  const Metrics& metrics = RunOutputsAccess::impl(outputs).metrics;
-  const std::optional<LogObserver>& log = RunOutputsAccess::impl(outputs).log;
-  ProgressObserver progress(opt.progress);
-  std::optional<CheckpointAt> ckpt;
-  std::vector<RunObserver*> obs = outputs.observers();
-  if (opt.checkpoint_at >= 0 && !opt.checkpoint_path.empty()) {
-    ckpt.emplace(opt.checkpoint_at, opt.checkpoint_path);
-    obs.push_back(&*ckpt);
-  }
-  obs.push_back(&progress);
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  if (r.run(obs) != sim::StepStatus::Ok) res.error = r.lastError();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
-  const nlohmann::ordered_json mj = metrics.json(dt);
+// summary.json (docs/scenarios.md, "summary.json"), keys in summaryKeys() order
+// with the headline metrics after "view".
+nlohmann::ordered_json summaryJson(const ScenarioSpec& spec, const Runner& r, const Metrics& metrics,
+                                   const TickKinematics& kin, long covered_from, double wall, const std::string& error) {
+  const sim::World& w = r.world();
+  const Model& m = w.model();
+  const nlohmann::ordered_json mj = metrics.json(w.config().dt);
   nlohmann::ordered_json s;
   s["scenario"] = spec.name;
   s["scenario_path"] = spec.path;
@@ -554,54 +712,75 @@ RunResult runWithOutputs(const ScenarioSpec& spec, const RunOptions& opt, bool f
   s["duration_s"] = w.state().t;
   s["planned_duration_s"] = spec.duration;
   s["steps"] = w.state().step;
-  s["first_step"] = start + 1;
+  s["first_step"] = covered_from;
   s["controller_ticks"] = metrics.ticks;
   s["state_hash"] = sim::hex64(w.stateHash());
   s["run_hash"] = sim::hex64(metrics.run_hash);
   s["wall_time_s"] = wall;
-  s["error"] = res.error.empty() ? nullptr : nlohmann::ordered_json(res.error);
-  const bool pend = r.metricsKind() == MetricsKind::Pendulum;
-  s["metrics_kind"] = pend ? "pendulum" : "humanoid";
+  s["error"] = error.empty() ? nullptr : nlohmann::ordered_json(error);
+  s["metrics_kind"] = r.metricsKind() == MetricsKind::Pendulum ? "pendulum" : "humanoid";
   s["view"] = spec.outputs.view;
-  std::vector<const char*> head;
-  if (pend) head = {"torque_rms_error", "foot_lift_time_s", "zmp_max_offset_m"};
-  else head = {"com_max_offset_m", "min_base_height_m", "angular_momentum_rms", "com_inside_support"};
-  for (const char* k : head) {
-    s[k] = mj[k];
-    res.headline.emplace_back(k, mj[k].dump());
-  }
+  for (const std::string& k : headlineKeys(r.metricsKind())) s[k] = mj[k];
   s["metrics"] = mj;
   if (const control::BalanceGains* g = r.gains())
     s["gains"] = {{"k_px", g->k_px}, {"k_py", g->k_py}, {"k_vx", g->k_vx}, {"k_vy", g->k_vy}};
-  {
-    Data d0(m);
-    centerOfMass(m, d0, r.initialQ());
-    s["model"] = {{"mass_kg", d0.mass}, {"initial_com_height_m", kin.com_h0}};
-  }
+  Data d0(m);
+  centerOfMass(m, d0, r.initialQ());
+  s["model"] = {{"mass_kg", d0.mass}, {"initial_com_height_m", kin.com_h0}};
+  return s;
+}
 
-  if (log) {
+// runScenario (files = true) and runScenarioMetrics (files = false: no folder,
+// no CSV files, the log only at log_only).
+RunResult runWithOutputs(const ScenarioSpec& spec, const RunOptions& opt, bool files, const std::string& log_only) {
+  namespace fs = std::filesystem;
+  RunResult res;
+  Runner r(spec);
+  res.model_warnings = r.modelWarnings();
+  const Start start = resumeFrom(r, opt.resume_path);
+  if (files) makeFolder(opt.out_dir);
+  auto file = [&](const char* n) { return (fs::path(opt.out_dir) / n).string(); };
+
+  const std::string log_path = files ? (opt.write_log ? file("run.flog") : std::string()) : log_only;
+  RunOutputs outputs(r, log_path, start.checkpoint, files ? opt.out_dir : std::string());
+  auto& o = RunOutputsAccess::impl(outputs);
+  if (!start.run_state.empty()) o.metrics.restore(start.run_state, opt.resume_path);
+  ProgressObserver progress(opt.progress);
+  std::optional<CheckpointAt> ckpt;
+  std::vector<RunObserver*> obs = outputs.observers();
+  if (opt.checkpoint_at >= 0 && !opt.checkpoint_path.empty()) {
+    ckpt.emplace(opt.checkpoint_at, opt.checkpoint_path, o.metrics);
+    obs.push_back(&*ckpt);
+  }
+  obs.push_back(&progress);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (r.run(obs) != sim::StepStatus::Ok) res.error = r.lastError();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const nlohmann::ordered_json s = summaryJson(spec, r, o.metrics, o.kin, start.covered_from, wall, res.error);
+  for (const std::string& k : headlineKeys(r.metricsKind())) res.headline.emplace_back(k, s[k].dump());
+  if (o.log) {
     res.files.push_back(log_path);
-    res.log_records = log->records();
-    res.log_bytes = log->bytesWritten();
+    res.log_records = o.log->records();
+    res.log_bytes = o.log->bytesWritten();
   }
   res.summary = s.dump(2) + "\n";
-  res.fell = metrics.fell;
-  res.fell_reason = metrics.fell ? metrics.fell_reason : "";
-  res.fell_time_s = metrics.fell ? metrics.fell_time : 0.0;
-  res.first_step = start + 1;
-  res.last_step = w.state().step;
-  res.duration_s = w.state().t;
+  res.fell = o.metrics.fell;
+  res.fell_reason = o.metrics.fell ? o.metrics.fell_reason : "";
+  res.fell_time_s = o.metrics.fell ? o.metrics.fell_time : 0.0;
+  res.first_step = start.step + 1;
+  res.last_step = r.stepCount();
+  res.duration_s = r.world().state().t;
   res.wall_time_s = wall;
-  res.state_hash = sim::hex64(w.stateHash());
-  res.run_hash = sim::hex64(metrics.run_hash);
+  res.state_hash = sim::hex64(r.world().stateHash());
+  res.run_hash = sim::hex64(o.metrics.run_hash);
   res.checkpoint_written = ckpt && ckpt->written;
   if (!files) return res;
-  sim::writeFileAtomic(file("signals.csv"), csv.text);
-  res.files.push_back(file("signals.csv"));
-  if (sticks.enabled()) {
-    sim::writeFileAtomic(file("sticks.csv"), sticks.text);
-    res.files.push_back(file("sticks.csv"));
-  }
+  // signals.csv and sticks.csv were written as the run went and renamed into
+  // place when it ended (their observers' onFinish).
+  res.files.push_back(o.csv.path());
+  if (o.sticks.enabled()) res.files.push_back(o.sticks.path());
   sim::writeFileAtomic(file("summary.json"), res.summary);
   res.files.push_back(file("summary.json"));
   return res;

@@ -67,6 +67,15 @@ void ScenarioController::restoreState(const std::vector<double>& in) {
   if (balance_) balance_->restoreState(in);
 }
 
+// ---- soles -------------------------------------------------------------------
+
+Transform solePose(const Model& m, const Data& d, const sim::SoleSpec& s) { return d.oMf[m.frameIndex(s.frame)] * s.placement; }
+
+Vec3 soleCorner(const Transform& X, const sim::SoleSpec& s, int c) {
+  const double a = (c == 1 || c == 2) ? 0.5 : -0.5, b = c >= 2 ? 0.5 : -0.5;
+  return X.actPoint(Vec3(a * s.length, b * s.width, 0.0));
+}
+
 // ---- Runner ------------------------------------------------------------------
 
 namespace {
@@ -84,8 +93,6 @@ std::shared_ptr<const sim::Ground> makeGround(const GroundSpec& g) {
     default: return std::make_shared<sim::StaticGround>(g.pose);
   }
 }
-
-Transform solePose(const Model& m, const Data& d, const sim::SoleSpec& s) { return d.oMf[m.frameIndex(s.frame)] * s.placement; }
 
 std::string unknownJoint(const std::string& name, const Model& m) {
   return "unknown joint '" + name + "' (not a movable joint of model '" + m.name + "')";

@@ -254,20 +254,25 @@ ScenarioSpec buildVariant(const SweepSpec& sp, const std::vector<std::size_t>& c
   }
 }
 
-// The summary.json keys a sweep can collect: top-level keys, then the keys of
-// "metrics" (also reachable as metrics.<name>), gains.<k>, model.<k>.
-const char* const kSummaryKeys[] = {"fell", "fell_reason", "fell_time_s", "duration_s", "planned_duration_s", "steps",
-                                    "controller_ticks", "run_hash", "metrics_kind"};
-const char* const kMetricKeys[] = {"torque_rms_error", "torque_rms_desired", "foot_lift_time_s", "zmp_max_offset_m",
-                                   "com_max_offset_m", "com_inside_support", "min_base_height_m",
-                                   "angular_momentum_rms", "window_end_s"};
-const char* const kNestedKeys[] = {"gains.k_px", "gains.k_py", "gains.k_vx", "gains.k_vy", "model.mass_kg",
-                                   "model.initial_com_height_m"};
+// The summary.json keys a sweep can collect (scenario.h's lists): top-level
+// keys with a scalar value, the keys of "metrics" (also reachable as
+// metrics.<name>) and the nested gains.<k>, model.<k>.
+bool objectKey(const std::string& k) { return k == "metrics" || k == "gains" || k == "model"; }
+
+std::vector<std::string> collectableKeys() {
+  std::vector<std::string> keys;
+  for (const std::string& k : summaryKeys())
+    if (!objectKey(k)) keys.push_back(k);
+  for (const std::string& k : metricKeys()) keys.push_back(k);
+  for (const std::string& k : summaryNestedKeys()) keys.push_back(k);
+  return keys;
+}
 
 bool knownMetric(const std::string& m) {
-  for (const char* k : kSummaryKeys) if (m == k) return true;
-  for (const char* k : kMetricKeys) if (m == k || m == std::string("metrics.") + k) return true;
-  for (const char* k : kNestedKeys) if (m == k) return true;
+  for (const std::string& k : collectableKeys())
+    if (m == k) return true;
+  for (const std::string& k : metricKeys())
+    if (m == "metrics." + k) return true;
   return false;
 }
 
@@ -402,9 +407,8 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
         c.fail(k, "'" + name + "' is always a column of results.csv", m[i]);
       if (!knownMetric(name)) {
         std::string list;
-        for (const char* x : kSummaryKeys) list += (list.empty() ? "" : ", ") + std::string(x);
-        for (const char* x : kMetricKeys) list += ", " + std::string(x);
-        for (const char* x : kNestedKeys) list += ", " + std::string(x);
+        for (const std::string& x : collectableKeys())
+          if (x != "state_hash" && x != "error" && x != "wall_time_s") list += (list.empty() ? "" : ", ") + x;
         c.fail(k, "unknown metric '" + name + "' (expected one of: " + list + ")", m[i]);
       }
       for (const std::string& prev : sp.metrics)

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -61,6 +62,19 @@ void recordResumed(const std::string& scenario, const std::string& corpus, const
   std::printf("%s (%ld records)\n", log.path().c_str(), log.records());
 }
 
+// A checkpoint as `fulcrum run --checkpoint-at` writes it: with the run's
+// metric accumulators (Checkpoint::run_state).
+void checkpointOfRun(const std::string& scenario, const std::string& corpus, const std::string& name, long at) {
+  scenario::RunOptions opt;
+  opt.out_dir = corpus + "/../.seed_run_" + std::to_string(::getpid());
+  opt.write_log = false;
+  opt.checkpoint_at = at;
+  opt.checkpoint_path = corpus + "/checkpoint/" + name + "_" + std::to_string(at) + ".ckpt";
+  (void)scenario::runScenario(load(scenario), opt);
+  std::filesystem::remove_all(opt.out_dir);
+  std::printf("%s\n", opt.checkpoint_path.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,5 +88,6 @@ int main(int argc, char** argv) {
   record("pendulum_diverge.yaml", corpus, "pendulum_diverge", 3);
   record("humanoid.yaml", corpus, "humanoid", 4);
   recordResumed("pendulum.yaml", corpus, "pendulum_resumed", 16);
+  checkpointOfRun("pendulum.yaml", corpus, "pendulum_run", 20);
   return 0;
 }

@@ -679,6 +679,8 @@ std::string encodeCheckpoint(const Checkpoint& c) {
     put<double>(o, f.normal_force);
     put<std::uint64_t>(o, f.valid_zmp ? 1 : 0);
   }
+  put<std::uint64_t>(o, c.run_state.size());
+  for (std::uint64_t x : c.run_state) put<std::uint64_t>(o, x);
   put<std::uint64_t>(o, fnv1a(o.data(), o.size()));
   return o;
 }
@@ -703,7 +705,11 @@ Checkpoint decodeCheckpoint(const std::string& bytes, const std::string& source)
   const std::uint32_t version = u32();
   if (version != kCheckpointFormatVersion)
     fail("checkpoint format version " + std::to_string(version) + ", this build reads version " +
-         std::to_string(kCheckpointFormatVersion));
+         std::to_string(kCheckpointFormatVersion) +
+         (version < kCheckpointFormatVersion && version > 0
+              ? " (an older Fulcrum wrote it, without the run's metric accumulators; take the checkpoint again "
+                "with 'fulcrum run --checkpoint-at')"
+              : ""));
   if (u32() != 0) fail("corrupt checkpoint: reserved bytes are not zero");
   Checkpoint c;
   c.model_hash = u64();
@@ -759,6 +765,9 @@ Checkpoint decodeCheckpoint(const std::string& bytes, const std::string& source)
     if (valid > 1) fail("corrupt checkpoint: bad ZMP flag");
     f.valid_zmp = valid == 1;
   }
+  n = count();
+  c.run_state.resize(n);
+  for (std::uint64_t& x : c.run_state) x = u64();
   const std::size_t body = at;
   const std::uint64_t sum = u64();
   if (at != S) fail("corrupt checkpoint: " + std::to_string(S - at) + " bytes after the end");

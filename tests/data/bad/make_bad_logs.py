@@ -10,6 +10,7 @@ import struct
 LOG = open("tests/fuzz/corpus/log/pendulum.flog", "rb").read()
 CKPT = open("tests/fuzz/corpus/checkpoint/pendulum_20.ckpt", "rb").read()
 OTHER = open("tests/fuzz/corpus/checkpoint/humanoid_4.ckpt", "rb").read()
+RUN = open("tests/fuzz/corpus/checkpoint/pendulum_run_20.ckpt", "rb").read()  # with the run state
 OUT = "tests/data/bad/"
 
 H = struct.unpack("<Q", LOG[16:24])[0]
@@ -80,7 +81,8 @@ q0 = 64
 write("ckpt_empty.ckpt", b"")
 write("ckpt_not_a_checkpoint.ckpt", b"FULCRLOG" + CKPT[8:])
 write("ckpt_truncated.ckpt", CKPT[:len(CKPT) // 2])
-write("ckpt_version.ckpt", CKPT[:8] + struct.pack("<I", 4) + CKPT[12:])
+# An older format (3: before the run state), as an older Fulcrum wrote it.
+write("ckpt_version.ckpt", CKPT[:8] + struct.pack("<I", 3) + CKPT[12:-16] + CKPT[-8:])
 write("ckpt_nan_q.ckpt", sealed(CKPT[:q0] + struct.pack("<d", float("nan")) + CKPT[q0 + 8:]))
 quat = struct.unpack("<4d", CKPT[q0 + 24:q0 + 56])
 write("ckpt_quaternion.ckpt", sealed(CKPT[:q0 + 24] + struct.pack("<4d", *[2 * x for x in quat]) + CKPT[q0 + 56:]))
@@ -89,4 +91,7 @@ write("ckpt_state_hash.ckpt", sealed(CKPT[:32] + struct.pack("<Q", 0x0123456789a
 write("ckpt_checksum.ckpt", CKPT[:-1] + bytes([CKPT[-1] ^ 1]))
 write("ckpt_negative_step.ckpt", sealed(CKPT[:40] + struct.pack("<q", -5) + CKPT[48:]))
 write("ckpt_other_model.ckpt", OTHER)
+# The run state (19 words before the checksum) with a wrong layout tag.
+rs = len(RUN) - 8 - 19 * 8
+write("ckpt_run_state.ckpt", sealed(RUN[:rs] + struct.pack("<Q", 0x0123456789abcdef) + RUN[rs + 8:]))
 write("ckpt_huge_count.ckpt", CKPT[:56] + struct.pack("<Q", 1 << 62) + CKPT[64:])

@@ -225,6 +225,12 @@ class RunObserver {
   virtual void onFinish(const Runner&, const std::string& /*error*/) {}
 };
 
+// A sole's pose in the world (its frame's placement times the sole's) from
+// frame placements already in `d`, and its corner c (0..3 around the rectangle:
+// (-,-), (+,-), (+,+), (-,+) in the sole's x, y).
+Transform solePose(const Model& m, const Data& d, const sim::SoleSpec& s);
+Vec3 soleCorner(const Transform& X_sole, const sim::SoleSpec& s, int c);
+
 // A scenario ready to step.
 class Runner {
  public:
@@ -386,14 +392,18 @@ struct RunResult {
 };
 
 // The observers runScenario hangs on a run, in its order: the tick
-// kinematics, sticks.csv and signals.csv (their text in memory), the metrics
-// (and the run hash) and, when log_path is not empty, the log. For a caller
-// that steps a scenario exactly as `fulcrum run` does, outputs included:
-// onStart on observers(), Runner::stepObserved(observers()) per step, onFinish.
+// kinematics, sticks.csv and signals.csv (streamed to csv_dir, when not
+// empty, as "<file>.tmp" and renamed into place by onFinish), the metrics (and
+// the run hash) and, when log_path is not empty, the log. For a caller that
+// steps a scenario exactly as `fulcrum run` does, outputs included: onStart on
+// observers(), Runner::stepObserved(observers()) per step, onFinish. Memory
+// does not grow with the run's length, and no step allocates after the first
+// ticks (tests/no_alloc_test.cpp).
 class RunOutputs {
  public:
-  // signals = false: without signals.csv's and sticks.csv's texts (a sweep's variant).
-  RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint = "", bool signals = true);
+  // csv_dir "": no signals.csv or sticks.csv (a sweep's variant).
+  RunOutputs(const Runner& r, const std::string& log_path, const std::string& start_checkpoint = "",
+             const std::string& csv_dir = "");
   ~RunOutputs();
   RunOutputs(const RunOutputs&) = delete;
   RunOutputs& operator=(const RunOutputs&) = delete;
@@ -404,6 +414,15 @@ class RunOutputs {
   std::unique_ptr<Impl> impl_;
   friend struct RunOutputsAccess;  // runScenario's and runScenarioMetrics' (outputs.cpp)
 };
+
+// The keys of summary.json (docs/scenarios.md) in their order, the headline
+// metrics of a kind (repeated at the top level after "view"), and the keys of
+// its "metrics" object.
+const std::vector<std::string>& summaryKeys();
+const std::vector<std::string>& headlineKeys(MetricsKind kind);
+const std::vector<std::string>& metricKeys();
+// The nested keys as paths: gains.k_px, ..., model.mass_kg, model.initial_com_height_m.
+const std::vector<std::string>& summaryNestedKeys();
 
 // Runs the scenario and writes DIR/run.flog, signals.csv, sticks.csv and
 // summary.json (each atomically), and the checkpoint if asked. Throws

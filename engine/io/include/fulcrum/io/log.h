@@ -28,7 +28,8 @@ class LogError : public std::runtime_error {
 };
 
 inline constexpr std::uint32_t kLogFormatVersion = 1;
-inline constexpr std::uint32_t kCheckpointFormatVersion = 3;  // 2: + noise generator, 3: + held sensors
+// 2: + noise generator, 3: + held sensors, 4: + the run's accumulators (run_state)
+inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 inline constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL;
 // The reader's limits: a log larger than this is refused before it is read
 // (the whole file is held in memory), and its step counts must lie in
@@ -195,6 +196,11 @@ struct Checkpoint {
   std::uint64_t model_hash = 0;     // modelFileHash of the model it was taken with
   std::uint64_t scenario_hash = 0;  // scenarioHash of the scenario it was taken in
   std::uint64_t state_hash = 0;     // World::stateHash() when it was taken
+  // What a run has accumulated up to the checkpoint beyond the World's state:
+  // the whole-run hash and the metric accumulators of `fulcrum run`, as 8-byte
+  // words in the scenario library's layout (docs/logs.md). Empty for a
+  // checkpoint taken outside a run with outputs (C API, Python).
+  std::vector<std::uint64_t> run_state;
 };
 
 std::string encodeCheckpoint(const Checkpoint& c);
