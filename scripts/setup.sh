@@ -11,6 +11,8 @@ PACKAGES=(
   libeigen3-dev liburdfdom-dev liburdfdom-tools
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev python3-matplotlib
+  # GNU time: the peak-memory test of the streamed outputs (bench/memory_bound.sh).
+  time
   # The Python module (bindings/python) and its tests.
   python3-dev pybind11-dev python3-numpy python3-pytest
   # Sweeps on a Dask cluster (fulcrum.sweep(client=...), docs/sweeps.md) and their tests.

@@ -152,3 +152,20 @@ endif()
 fulcrum_add_test(test_sweep sweep_test.cpp PREFIX "sweep.")
 add_dependencies(test_sweep fulcrum)
 target_compile_definitions(test_sweep PRIVATE FULCRUM_CLI="$<TARGET_FILE:fulcrum>")
+
+# Outputs with bounded memory (docs/scenarios.md, "Memory"): the peak resident
+# set of `fulcrum run humanoid_kick`, `replay` and `log-csv` does not grow with
+# the run's length. The 60 s vs 600 s comparison takes minutes and ~5 GB of
+# scratch disk: only with -DFULCRUM_LONG_TESTS=ON (label "long").
+find_program(FULCRUM_GNU_TIME time PATHS /usr/bin NO_DEFAULT_PATH)
+if(FULCRUM_GNU_TIME)
+  add_test(NAME memory.bounded_outputs COMMAND ${PROJECT_SOURCE_DIR}/bench/memory_bound.sh $<TARGET_FILE:fulcrum> 5 30)
+  set_tests_properties(memory.bounded_outputs PROPERTIES TIMEOUT 900 LABELS memory RUN_SERIAL TRUE)
+  option(FULCRUM_LONG_TESTS "Register the long tests (memory.bounded_outputs_long: 60 s vs 600 s runs)" OFF)
+  if(FULCRUM_LONG_TESTS)
+    add_test(NAME memory.bounded_outputs_long COMMAND ${PROJECT_SOURCE_DIR}/bench/memory_bound.sh $<TARGET_FILE:fulcrum> 60 600)
+    set_tests_properties(memory.bounded_outputs_long PROPERTIES TIMEOUT 3600 LABELS "long;memory" RUN_SERIAL TRUE)
+  endif()
+else()
+  message(STATUS "/usr/bin/time not found: memory.bounded_outputs is not registered (Debian package 'time')")
+endif()

@@ -458,7 +458,7 @@ TEST(BadCorpus, TheSeedsTheBadFilesComeFromAreGood) {
   EXPECT_TRUE(std::filesystem::exists(out2 + "/summary.json"));
 }
 
-// A log larger than the reader's limit (16 GiB; a sparse file, no disk used)
+// A log larger than the reader's limit (1 TiB; a sparse file, no disk used)
 // is refused before anything is read.
 TEST(BadCorpus, OversizedLogIsRefusedUnread) {
   const std::string path = scratchFile("huge.flog");
@@ -466,9 +466,9 @@ TEST(BadCorpus, OversizedLogIsRefusedUnread) {
     std::ofstream(path, std::ios::binary) << "FULCRLOG";
   }
   std::error_code ec;
-  std::filesystem::resize_file(path, (17ULL << 30), ec);
-  if (ec) GTEST_SKIP() << "cannot make a sparse 17 GiB file here: " << ec.message();
-  expectOneLineError(runCli({"replay", path}), 1, path, {"larger than the reader's limit of 17179869184 bytes"});
+  std::filesystem::resize_file(path, (1ULL << 40) + 1, ec);
+  if (ec) GTEST_SKIP() << "cannot make a sparse 1 TiB file here: " << ec.message();
+  expectOneLineError(runCli({"replay", path}), 1, path, {"larger than the reader's limit of 1099511627776 bytes"});
   std::filesystem::remove(path);
 }
 

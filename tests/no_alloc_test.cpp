@@ -5,6 +5,12 @@
 #include <cstdlib>
 #include <new>
 #include <random>
+#include <set>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "fulcrum/scenario/scenario.h"
 
 #include "alloc_counter.h"
 #include "test_util.h"
@@ -78,6 +84,54 @@ TEST(NoAlloc, SharedRobots) {
   FULCRUM_SKIP_WITHOUT_SHARED();
   for (const std::string& path : sharedUrdfs())
     for (bool floating : {false, true}) checkModel(robots::loadUrdf(path, floating), path);
+}
+
+// The per-tick outputs of `fulcrum run` (scenario::RunOutputs: the tick
+// kinematics with the support hull, signals.csv and sticks.csv streamed to
+// their files, the metrics, the log) hang off the step loop without
+// allocating: every step's window after a warm-up of two ticks (the
+// observers' beforeStep, the step, their onStep) is counted by a pair of
+// observers placed first and last. The run goes through a push, the motion
+// and a sticks sample (0.25 s).
+TEST(NoAlloc, RunOutputsPerTick) {
+  struct Start : scenario::RunObserver {
+    void beforeStep(const scenario::Runner& r) override {
+      if (r.stepCount() >= 8) alloc::counting = true;
+    }
+  } start;
+  struct Stop : scenario::RunObserver {
+    long counted = 0;
+    void onStep(const scenario::Runner&) override {
+      if (alloc::counting.load()) ++counted;
+      alloc::counting = false;
+    }
+  } stop;
+  scenario::ScenarioSpec spec = scenario::loadScenario(std::string(FULCRUM_TEST_DATA) + "/scenarios/humanoid_stand.yaml");
+  scenario::setDuration(spec, 0.3);
+  scenario::Runner r(spec);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fulcrum_noalloc_outputs_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  scenario::RunOutputs outputs(r, (dir / "run.flog").string(), "", dir.string());
+  std::vector<scenario::RunObserver*> obs{&start};
+  for (scenario::RunObserver* o : outputs.observers()) obs.push_back(o);
+  obs.push_back(&stop);
+  alloc::count = 0;
+  ASSERT_EQ(r.run(obs), sim::StepStatus::Ok);
+  alloc::counting = false;
+  EXPECT_EQ(stop.counted, r.plannedSteps() - 8);
+  EXPECT_EQ(alloc::count.load(), 0) << "heap allocations while stepping with the outputs of fulcrum run";
+  // The outputs were written: 300 ticks of signals, two sticks samples.
+  std::ifstream csv(dir / "signals.csv");
+  long lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 300);
+  std::ifstream sticks(dir / "sticks.csv");
+  std::set<std::string> times;
+  std::string l;
+  std::getline(sticks, l);
+  for (; std::getline(sticks, l);) times.insert(l.substr(0, l.find(',')));
+  EXPECT_EQ(times, (std::set<std::string>{"0", "0.25"}));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

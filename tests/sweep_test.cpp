@@ -354,9 +354,77 @@ TEST(SweepCli, ResumeRefusesAnotherSweepsFile) {
   const std::string out = scratchFile("other");
   fs::create_directories(out);
   std::ofstream(out + "/results.csv.partial") << "index,something,else\n0,1,2\n";
+  std::ofstream(out + "/results.inputs")
+      << "fulcrum sweep inputs " << fulcrum::sim::hex64(sweepInputsHash(loadSweep(kGrid))) << "\n";
   const CliRun r = runCli({"sweep", kGrid, "--out", out, "--resume"});
   EXPECT_TRUE(r.exited && r.status == 1);
   EXPECT_NE(r.err.find("results.csv.partial: its header is not this sweep's"), std::string::npos) << r.err;
+}
+
+// --resume refuses rows that came from other inputs: a random parameter's
+// seed, a range's step, or the base scenario's dt changed since (the hash of
+// the sweep text, the base scenario and the model bytes in DIR/results.inputs),
+// for a complete results.csv and for a partial one. Unchanged, it resumes.
+TEST(SweepCli, ResumeRefusesRowsOfOtherInputs) {
+  const std::string dir = scratchFile("inputs");
+  fs::create_directories(dir);
+  std::string base = readWhole(std::string(FULCRUM_SOURCE_DIR) + "/scenarios/pendulum_moving_floor_2dof.yaml");
+  const std::string rel = "urdf: ../robots/models/paper_pendulum.urdf";
+  ASSERT_NE(base.find(rel), std::string::npos);
+  base.replace(base.find(rel), rel.size(), "urdf: " + std::string(FULCRUM_SOURCE_DIR) + "/robots/models/paper_pendulum.urdf");
+  ASSERT_NE(base.find("dt: 0.00025"), std::string::npos);
+  const std::string sweep_text =
+      "base: base.yaml\nset: {physics.duration: 0.02}\nparameters:\n"
+      "  - {key: ground.amplitude_deg, range: {start: 0, stop: 4, step: 4}}\n"
+      "  - {key: sensors.noise.seed, random: integer, low: 1, high: 1000, count: 2, seed: 9}\n"
+      "metrics: [foot_lift_time_s]\n";
+  auto write = [&](const std::string& sweep, const std::string& scenario) {
+    std::ofstream(dir + "/sweep.yaml") << sweep;
+    std::ofstream(dir + "/base.yaml") << scenario;
+  };
+  auto replaced = [](std::string t, const std::string& a, const std::string& b) {
+    t.replace(t.find(a), a.size(), b);
+    return t;
+  };
+  const std::string out = dir + "/out";
+  write(sweep_text, base);
+  const CliRun r0 = runCli({"sweep", dir + "/sweep.yaml", "--out", out, "--quiet"});
+  ASSERT_TRUE(r0.exited && r0.status == 0) << r0.err;
+  const std::string results = readWhole(out + "/results.csv");
+  ASSERT_EQ(std::count(results.begin(), results.end(), '\n'), 5);  // header + 2 x 2 variants
+  const CliRun same = runCli({"sweep", dir + "/sweep.yaml", "--out", out, "--resume"});
+  EXPECT_EQ(same.status, 0) << same.err;
+  EXPECT_NE(same.out.find("is complete (4 variants)"), std::string::npos) << same.out;
+
+  const std::vector<std::pair<std::string, std::string>> changes = {
+      {replaced(sweep_text, "seed: 9", "seed: 10"), base},
+      {replaced(sweep_text, "step: 4", "step: 2"), base},
+      {sweep_text, replaced(base, "dt: 0.00025", "dt: 0.0002")}};
+  for (bool partial : {false, true}) {
+    if (partial) {
+      // Two complete rows of the first run as a partial file.
+      std::size_t at = 0;
+      for (int k = 0; k < 3; ++k) at = results.find('\n', at) + 1;
+      fs::remove(out + "/results.csv");
+      std::ofstream(out + "/results.csv.partial") << results.substr(0, at);
+    }
+    for (std::size_t c = 0; c < changes.size(); ++c) {
+      SCOPED_TRACE("change " + std::to_string(c) + (partial ? ", partial file" : ", complete file"));
+      write(changes[c].first, changes[c].second);
+      const CliRun r = runCli({"sweep", dir + "/sweep.yaml", "--out", out, "--resume"});
+      EXPECT_TRUE(r.exited && r.status == 1) << r.out << r.err;
+      EXPECT_NE(r.err.find(partial ? "results.csv.partial: its rows come from other inputs"
+                                   : "results.csv: its rows come from other inputs"),
+                std::string::npos)
+          << r.err;
+      EXPECT_NE(r.err.find("the sweep file, the base scenario or its model changed"), std::string::npos) << r.err;
+    }
+  }
+  // Back to the inputs of the rows: the partial file resumes to the first run's results.
+  write(sweep_text, base);
+  const CliRun r1 = runCli({"sweep", dir + "/sweep.yaml", "--out", out, "--resume", "--quiet"});
+  ASSERT_EQ(r1.status, 0) << r1.err;
+  EXPECT_EQ(withoutWallTime(readWhole(out + "/results.csv")), withoutWallTime(results));
 }
 
 TEST(SweepCli, LogsReplay) {

@@ -212,23 +212,45 @@ int logCsv(const LogCsvOptions& opt) {
                          " --list')");
     }
   }
-  std::string out;
-  for (std::size_t c = 0; c < cols.size(); ++c) out.append(c ? "," : "").append(fields[cols[c]].name);
-  out += "\n";
+  // Streamed: one line at a time, to standard output or to "<output>.tmp"
+  // renamed into place at the end (an error on the way leaves no file).
+  std::optional<AtomicFile> file;
+  if (!opt.output.empty()) {
+    try {
+      file.emplace(opt.output);
+    } catch (const LogError& e) {
+      std::string why = e.what();
+      if (why.rfind(opt.output + ": ", 0) == 0) why = why.substr(opt.output.size() + 2);
+      throw InputError(opt.output + ": cannot write output file: " + why);
+    }
+  }
+  std::string line;
+  auto emit = [&]() {
+    line += '\n';
+    if (file) file->write(line.data(), line.size());
+    else std::cout.write(line.data(), static_cast<std::streamsize>(line.size()));
+    line.clear();
+  };
+  for (std::size_t c = 0; c < cols.size(); ++c) line.append(c ? "," : "").append(fields[cols[c]].name);
+  emit();
   for (long i = 0; i < log.numRecords(); i += opt.every) {
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      if (c) out += ',';
+      if (c) line += ',';
       const int f = cols[c];
-      out += fields[f].name == "hash" ? hex64(log.bits(i, f)) : log.text(i, f);
+      line += fields[f].name == "hash" ? hex64(log.bits(i, f)) : log.text(i, f);
     }
-    out += '\n';
+    emit();
+    if (!file && !std::cout) throw InputError("(standard output): write failed");
   }
-  if (opt.output.empty()) {
-    std::cout << out;
+  if (file) {
+    try {
+      file->commit();
+    } catch (const LogError& e) {
+      throw InputError(opt.output + ": cannot write output file: " + e.what());
+    }
+  } else {
     std::cout.flush();
     if (!std::cout) throw InputError("(standard output): write failed");
-  } else {
-    writeOutputFile(opt.output, out);
   }
   if (!log.completed())
     std::cerr << "fulcrum: warning: " << log.path() << ": the run stopped early after " << log.numRecords()

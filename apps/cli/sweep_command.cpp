@@ -13,6 +13,7 @@
 #include <iterator>
 
 #include "common.h"
+#include "fulcrum/io/log.h"
 #include "fulcrum/scenario/sweep.h"
 
 namespace fulcrum::cli {
@@ -122,10 +123,26 @@ int SweepCommand::run() const {
       if (ec) throw InputError(log_dir + ": cannot create the log folder: " + ec.message());
     }
     const std::string header = scenario::csvHeader(sp);
+    // What every row depends on (the sweep text, the base scenario, the model
+    // bytes), beside the results: --resume refuses rows of other inputs.
+    const std::string inputs_path = (fs::path(out_) / "results.inputs").string();
+    const std::string inputs = "fulcrum sweep inputs " + sim::hex64(scenario::sweepInputsHash(sp)) + "\n";
+    auto checkInputs = [&](const std::string& results) {
+      std::ifstream in(inputs_path, std::ios::binary);
+      const std::string have((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (!in && have.empty())
+        throw InputError(results + ": no " + inputs_path + " beside it (the hash of the inputs its rows came from); remove "
+                         "the results or run without --resume");
+      if (have != inputs)
+        throw InputError(results + ": its rows come from other inputs (" + oneLine(have) + ", this sweep has " +
+                         oneLine(inputs) + "): the sweep file, the base scenario or its model changed; remove it or run "
+                         "without --resume");
+    };
 
     // Where to start: 0, or after the complete rows of the partial file.
     std::size_t start = 0, keep = 0;
     if (resume_ && fs::exists(part_path)) {
+      checkInputs(part_path);
       std::ifstream in(part_path, std::ios::binary);
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       if (text.size() < header.size() && header.compare(0, text.size(), text) == 0) {
@@ -135,6 +152,7 @@ int SweepCommand::run() const {
       }
       if (start > sp.count) throw InputError(part_path + ": has more rows than the sweep has variants");
     } else if (resume_ && fs::exists(final_path)) {
+      checkInputs(final_path);
       std::ifstream in(final_path, std::ios::binary);
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       std::size_t k = 0;
@@ -144,6 +162,7 @@ int SweepCommand::run() const {
       }
       throw InputError(final_path + ": not this sweep's complete results; remove it or run without --resume");
     }
+    if (keep == 0) writeOutputFile(inputs_path, inputs);  // before the first row
     const int fd = ::open(part_path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) throw InputError(part_path + ": cannot open: " + std::strerror(errno));
     struct Close {

@@ -2,6 +2,7 @@
 // lines (docs/sweeps.md).
 #include "fulcrum/scenario/sweep.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -308,6 +309,7 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
   const Ctx c{source};
   SweepSpec sp;
   sp.source = source;
+  sp.text = text;
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
@@ -452,6 +454,34 @@ SweepSpec loadSweep(const std::string& path) {
   SweepSpec sp = parseSweepText(text, fs::path(path).filename().string(), (ec ? fs::path(path) : abs).parent_path().string());
   sp.path = ec ? path : abs.lexically_normal().string();
   return sp;
+}
+
+std::uint64_t sweepInputsHash(const SweepSpec& sp) {
+  auto add = [](std::uint64_t h, const std::string& s) {
+    const std::uint64_t n = s.size();
+    return sim::fnv1a(s.data(), s.size(), sim::fnv1a(&n, 8, h));
+  };
+  std::uint64_t h = add(add(sim::kFnvOffset, sp.text), sp.base_text);
+  // The model files: variant 0's, and every variant's when robot.urdf is swept.
+  bool model_swept = false;
+  for (const SweepParameter& p : sp.params) model_swept = model_swept || p.key == "robot.urdf";
+  for (const auto& [k, v] : sp.set) model_swept = model_swept || k == "robot.urdf";
+  std::vector<std::string> models;
+  for (std::size_t i = 0; i < (model_swept ? sp.count : std::min<std::size_t>(1, sp.count)); ++i) {
+    std::string m;
+    try {
+      m = variantScenario(sp, i).model_path;
+    } catch (const ScenarioError&) {
+      continue;  // a bad variant: its row is its error, a function of the texts
+    }
+    if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
+  }
+  for (const std::string& m : models) {
+    std::ifstream in(m, std::ios::binary);
+    if (!in) throw ScenarioError(sp.source + ": cannot read the model '" + m + "' (to hash the sweep's inputs)");
+    h = add(add(h, m), std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  }
+  return h;
 }
 
 void checkVariantCount(const SweepSpec& sp, bool yes) {

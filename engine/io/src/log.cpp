@@ -249,7 +249,7 @@ LogLayout LogLayout::forWorld(const World& w, const std::vector<int>& ext_bodies
   LogLayout L;
   auto add = [&L](std::string name, FieldType type = FieldType::F64, std::string label = "") {
     if (label.empty()) label = name;
-    L.fields_.push_back(LogField{std::move(name), type, std::move(label)});
+    L.add(LogField{std::move(name), type, std::move(label)});
   };
   add("step", FieldType::I64);
   add("t");
@@ -285,7 +285,42 @@ LogLayout LogLayout::forWorld(const World& w, const std::vector<int>& ext_bodies
   }
   add("hash", FieldType::U64, "state hash");
   L.ext_count_ = ext_bodies.size();
+  if (L.size() != fieldCount(w, ext_bodies.size())) throw std::logic_error("log layout: fieldCount disagrees with forWorld");
   return L;
+}
+
+std::size_t LogLayout::fieldCount(const World& w, std::size_t ext_bodies) {
+  const Model& m = w.model();
+  const std::size_t per_sole = 7 + 5 + 3;  // ft.*, zmp.* (x, y, wx, wy, wz), zmp valid, contact points, sliding
+  return 2 + m.nq + m.nv + 1 + 2 * m.njoints + (m.floating ? 7 : 0) + per_sole * w.contact().soles().size() +
+         2 * w.actuators().size() + m.njoints + 6 * ext_bodies + 1;
+}
+
+void LogLayout::add(LogField f) {
+  const int at = static_cast<int>(fields_.size());
+  auto group = [&](const char* prefix, int& first, int& n) {
+    if (f.name.rfind(prefix, 0) != 0) return;
+    if (first < 0) first = at;
+    if (first + n == at) ++n;  // contiguous entries only
+  };
+  group("q.", q_first_, nq_);
+  group("v.", v_first_, nv_);
+  if (f.name.rfind("ext.", 0) == 0 && f.name.size() > 7 && f.name.compare(f.name.size() - 3, 3, ".tx") == 0)
+    ext_first_.push_back(at);
+  fields_.push_back(std::move(f));
+}
+
+int LogLayout::qField(int k) const {
+  if (k < 0 || k >= nq_) throw std::out_of_range("log layout: no q entry " + std::to_string(k));
+  return q_first_ + k;
+}
+int LogLayout::vField(int k) const {
+  if (k < 0 || k >= nv_) throw std::out_of_range("log layout: no v entry " + std::to_string(k));
+  return v_first_ + k;
+}
+int LogLayout::externalField(std::size_t e) const {
+  if (e >= ext_first_.size()) throw std::out_of_range("log layout: no external wrench " + std::to_string(e));
+  return ext_first_[e];
 }
 
 namespace {
@@ -358,8 +393,7 @@ void LogLayout::fill(const World& w, const std::vector<Force>& ext, unsigned cha
   const Model& m = w.model();
   // The record this world makes, counted before anything is written: a layout
   // made for another world must not write past `out`.
-  const std::size_t fields = 2 + m.nq + m.nv + 1 + 2 * m.njoints + (m.floating ? 7 : 0) +
-                             15 * w.contact().soles().size() + 2 * w.actuators().size() + m.njoints + 6 * ext_count_ + 1;
+  const std::size_t fields = fieldCount(w, ext_count_);
   if (8 * fields != recordBytes())
     throw std::logic_error("log layout: this world's record has " + std::to_string(fields) + " fields, the layout " +
                            std::to_string(size()));
@@ -461,6 +495,51 @@ void LogWriter::finish(const std::string& error) {
 
 // ---- reader ------------------------------------------------------------------
 
+// The bytes of a log: read(offset, n, dst) copies n bytes at offset.
+class LogSource {
+ public:
+  virtual ~LogSource() = default;
+  virtual std::uint64_t size() const = 0;
+  virtual void read(std::uint64_t offset, std::size_t n, unsigned char* dst) const = 0;  // throws LogError
+};
+
+namespace {
+
+class MemorySource : public LogSource {
+ public:
+  explicit MemorySource(std::vector<unsigned char> b) : b_(std::move(b)) {}
+  std::uint64_t size() const override { return b_.size(); }
+  void read(std::uint64_t offset, std::size_t n, unsigned char* dst) const override {
+    std::memcpy(dst, b_.data() + offset, n);
+  }
+
+ private:
+  std::vector<unsigned char> b_;
+};
+
+class FileSource : public LogSource {
+ public:
+  FileSource(std::string path, int fd, std::uint64_t size) : path_(std::move(path)), fd_(fd), size_(size) {}
+  ~FileSource() override { ::close(fd_); }
+  std::uint64_t size() const override { return size_; }
+  void read(std::uint64_t offset, std::size_t n, unsigned char* dst) const override {
+    std::size_t done = 0;
+    while (done < n) {
+      const ssize_t k = ::pread(fd_, dst + done, n - done, static_cast<off_t>(offset + done));
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) throw LogError(path_ + ": cannot read log: " + (k < 0 ? errnoText(errno) : std::string("the file got shorter")));
+      done += static_cast<std::size_t>(k);
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_;
+  std::uint64_t size_;
+};
+
+}  // namespace
+
 LogReader::LogReader(const std::string& path) : path_(path) {
   namespace fs = std::filesystem;
   auto fail = [&](const std::string& what) -> void { throw LogError(path_ + ": " + what); };
@@ -469,35 +548,40 @@ LogReader::LogReader(const std::string& path) : path_(path) {
   if (ec || !fs::exists(st)) fail("cannot open log: no such file");
   if (fs::is_directory(st)) fail("cannot read log: it is a directory");
   if (!fs::is_regular_file(st)) fail("cannot read log: not a regular file");
-  {
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail("cannot read log: " + errnoText(errno));
-    const auto size = fs::file_size(path, ec);
-    if (ec) fail("cannot read log: " + ec.message());
-    if (size > kMaxLogBytes)
-      fail("log of " + std::to_string(size) + " bytes is larger than the reader's limit of " +
-           std::to_string(kMaxLogBytes) + " bytes");
-    bytes_.resize(size);
-    if (size > 0 && !in.read(reinterpret_cast<char*>(bytes_.data()), static_cast<std::streamsize>(size)))
-      fail("cannot read log: read error");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail("cannot read log: " + errnoText(errno));
+  struct stat sb {};
+  if (::fstat(fd, &sb) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail("cannot read log: " + errnoText(err));
   }
+  src_ = std::make_shared<FileSource>(path, fd, static_cast<std::uint64_t>(sb.st_size));
+  if (src_->size() > kMaxLogBytes)
+    fail("log of " + std::to_string(src_->size()) + " bytes is larger than the reader's limit of " +
+         std::to_string(kMaxLogBytes) + " bytes");
   parse();
 }
 
-LogReader::LogReader(const std::string& source, std::vector<unsigned char> bytes)
-    : path_(source), bytes_(std::move(bytes)) {
-  if (bytes_.size() > kMaxLogBytes)
-    throw LogError(path_ + ": log of " + std::to_string(bytes_.size()) + " bytes is larger than the reader's limit of " +
+LogReader::LogReader(const std::string& source, std::vector<unsigned char> bytes) : path_(source) {
+  if (bytes.size() > kMaxLogBytes)
+    throw LogError(path_ + ": log of " + std::to_string(bytes.size()) + " bytes is larger than the reader's limit of " +
                    std::to_string(kMaxLogBytes) + " bytes");
+  src_ = std::make_shared<MemorySource>(std::move(bytes));
   parse();
 }
 
 void LogReader::parse() {
   auto fail = [&](const std::string& what) -> void { throw LogError(path_ + ": " + what); };
-  const std::size_t S = bytes_.size();
-  const unsigned char* b = bytes_.data();
+  const std::uint64_t S = src_->size();
+  auto readAt = [&](std::uint64_t off, std::size_t n) {
+    std::vector<unsigned char> b(n);
+    if (n) src_->read(off, n, b.data());
+    return b;
+  };
   if (S == 0) fail("empty file, not a Fulcrum log");
+  const std::vector<unsigned char> pre = readAt(0, static_cast<std::size_t>(std::min<std::uint64_t>(S, kPrefixBytes)));
+  const unsigned char* b = pre.data();
   if (S < 8 || std::memcmp(b, kLogMagic, 8) != 0) fail("not a Fulcrum log");
   if (S < kPrefixBytes) fail("truncated in the prefix (" + std::to_string(S) + " bytes)");
   const auto version = get<std::uint32_t>(b + 8);
@@ -511,11 +595,15 @@ void LogReader::parse() {
   if (header_len > S - kPrefixBytes)
     fail("truncated in the header (header of " + std::to_string(header_len) + " bytes, file of " + std::to_string(S) +
          " bytes)");
+  {
+    const std::vector<unsigned char> h = readAt(kPrefixBytes, static_cast<std::size_t>(header_len));
+    header_.assign(reinterpret_cast<const char*>(h.data()), h.size());
+  }
   nlohmann::ordered_json header;
   try {
-    header = nlohmann::ordered_json::parse(b + kPrefixBytes, b + kPrefixBytes + header_len);
-    header_.assign(reinterpret_cast<const char*>(b + kPrefixBytes), header_len);
+    header = nlohmann::ordered_json::parse(header_);
   } catch (const nlohmann::json::exception& e) {
+    header_.clear();
     fail(std::string("corrupt header: not valid JSON (") + e.what() + ")");
   }
   long planned = 0, start = 0;
@@ -554,47 +642,63 @@ void LogReader::parse() {
          std::to_string(layout_.size()) + " fields");
   first_step_ = start + 1;
   data_offset_ = kPrefixBytes + header_len;
-  const std::size_t R = record_size;
+  const std::uint64_t R = record_size;
   const long expected = planned - start;
 
   // The trailer ends with its length and the end magic.
-  const bool ended = S >= data_offset_ + kTrailerFixedBytes && std::memcmp(b + S - 8, kEndMagic, 8) == 0;
+  std::vector<unsigned char> tail;
+  if (S >= data_offset_ + kTrailerFixedBytes) tail = readAt(S - 16, 16);
+  const bool ended = !tail.empty() && std::memcmp(tail.data() + 8, kEndMagic, 8) == 0;
   if (!ended) {
     const long have = static_cast<long>((S - data_offset_) / R);
     if (have < expected) fail("truncated at record " + std::to_string(have) + " of " + std::to_string(expected));
     fail("truncated in the trailer (after record " + std::to_string(have) + ")");
   }
-  const auto T = get<std::uint64_t>(b + S - 16);
+  const auto T = get<std::uint64_t>(tail.data());
   if (T < kTrailerFixedBytes || T > S - data_offset_) fail("corrupt trailer: length " + std::to_string(T));
-  const std::size_t trailer = S - T;
-  if (std::memcmp(b + trailer, kTrailerMagic, 8) != 0 || (trailer - data_offset_) % R != 0) {
+  const std::uint64_t trailer = S - T;
+  const std::vector<unsigned char> tr = readAt(trailer, static_cast<std::size_t>(T));
+  const unsigned char* t = tr.data();
+  if (std::memcmp(t, kTrailerMagic, 8) != 0 || (trailer - data_offset_) % R != 0) {
     const long have = static_cast<long>((trailer - data_offset_) / R);
     fail("corrupt or truncated log: the trailer does not follow a whole record (after record " +
          std::to_string(have) + " of " + std::to_string(expected) + ")");
   }
   records_ = static_cast<long>((trailer - data_offset_) / R);
-  const auto n = get<std::uint64_t>(b + trailer + 8);
-  run_hash_ = get<std::uint64_t>(b + trailer + 16);
-  const auto status = get<std::uint32_t>(b + trailer + 24);
-  const auto elen = get<std::uint32_t>(b + trailer + 28);
+  const auto n = get<std::uint64_t>(t + 8);
+  run_hash_ = get<std::uint64_t>(t + 16);
+  const auto status = get<std::uint32_t>(t + 24);
+  const auto elen = get<std::uint32_t>(t + 28);
   if (n != static_cast<std::uint64_t>(records_))
     fail("corrupt trailer: it counts " + std::to_string(n) + " records, the file holds " + std::to_string(records_));
   if (kTrailerFixedBytes + elen != T || status > 1 || (status == 1) != (elen > 0))
     fail("corrupt trailer: inconsistent status or error length");
-  error_.assign(reinterpret_cast<const char*>(b + trailer + 32), elen);
+  error_.assign(reinterpret_cast<const char*>(t + 32), elen);
   if (records_ > expected) fail("corrupt: " + std::to_string(records_) + " records, more than the " +
                                 std::to_string(expected) + " planned");
   if (status == 0 && records_ != expected)
     fail("corrupt: the run is marked complete with " + std::to_string(records_) + " of " + std::to_string(expected) +
          " records");
+  // One streaming pass over the records (chunks of about 1 MiB): the steps and
+  // the whole-run hash.
+  rec_.resize(static_cast<std::size_t>(R));
+  const long per_chunk = static_cast<long>(std::max<std::uint64_t>(1, (std::uint64_t{1} << 20) / R));
+  std::vector<unsigned char> chunk;
   std::uint64_t h = kFnvOffset;
-  for (long i = 0; i < records_; ++i) {
-    const std::int64_t step = i64(i, 0);
-    if (step != first_step_ + i)
-      fail("corrupt record " + std::to_string(i) + ": step " + std::to_string(step) + ", expected " +
-           std::to_string(first_step_ + i));
-    const std::uint64_t rh = recordHash(record(i), R);
-    h = fnv1a(&rh, 8, h);
+  for (long i0 = 0; i0 < records_; i0 += per_chunk) {
+    const long k = std::min(per_chunk, records_ - i0);
+    chunk.resize(static_cast<std::size_t>(k * static_cast<long>(R)));
+    src_->read(recordOffset(i0), chunk.size(), chunk.data());
+    for (long j = 0; j < k; ++j) {
+      const unsigned char* r = chunk.data() + static_cast<std::size_t>(j) * R;
+      const long i = i0 + j;
+      const std::int64_t step = get<std::int64_t>(r);
+      if (step != first_step_ + i)
+        fail("corrupt record " + std::to_string(i) + ": step " + std::to_string(step) + ", expected " +
+             std::to_string(first_step_ + i));
+      const std::uint64_t rh = recordHash(r, static_cast<std::size_t>(R));
+      h = fnv1a(&rh, 8, h);
+    }
   }
 #ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // fuzzers reach past the hash (docs/fuzzing.md)
   if (h != run_hash_)
@@ -602,6 +706,24 @@ void LogReader::parse() {
   if (false)
 #endif
     fail("corrupt: the whole-run hash " + hex64(run_hash_) + " does not match the records' " + hex64(h));
+}
+
+const unsigned char* LogReader::record(long i) const {
+  if (i < 0 || i >= records_)
+    throw std::out_of_range(path_ + ": record " + std::to_string(i) + " of " + std::to_string(records_));
+  if (rec_index_ != i) {
+    rec_index_ = -1;
+    src_->read(recordOffset(i), rec_.size(), rec_.data());
+    rec_index_ = i;
+  }
+  return rec_.data();
+}
+
+Force LogReader::external(long i, std::size_t e) const {
+  const int f = layout_.externalField(e);
+  Force w;
+  for (int c = 0; c < 6; ++c) w.m[c] = f64(i, f + c);
+  return w;
 }
 
 std::string LogReader::headerString(const std::string& key) const {

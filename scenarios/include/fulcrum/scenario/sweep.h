@@ -42,6 +42,7 @@ struct SweepAxis {
 struct SweepSpec {
   std::string path;                  // the sweep file (absolute; "" when parsed from text)
   std::string source;                // its name in messages
+  std::string text;                  // the sweep file's text as read
   std::string base_text;             // the base scenario's YAML text
   std::string base_source;           // the base scenario's name in messages
   std::string base_dir;              // where the base scenario's relative paths start
@@ -64,6 +65,13 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
 SweepSpec loadSweep(const std::string& path);
 // Throws ScenarioError when spec.count > spec.max_variants (unless `yes`).
 void checkVariantCount(const SweepSpec& spec, bool yes);
+
+// FNV-1a of everything a row depends on: the sweep text, the base
+// scenario's text and the bytes of every model file the variants load (the
+// base's robot.urdf, and each value of a swept robot.urdf). `fulcrum sweep`
+// stores it beside the results (DIR/results.inputs) and --resume refuses a
+// mismatch. Throws ScenarioError when a model file cannot be read.
+std::uint64_t sweepInputsHash(const SweepSpec& spec);
 
 // Variant i's value index per parameter, and its scenario (the base with the
 // set keys and the variant's values applied, then loaded). Throws ScenarioError.

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,9 +33,10 @@ inline constexpr std::uint32_t kLogFormatVersion = 1;
 inline constexpr std::uint32_t kCheckpointFormatVersion = 4;
 inline constexpr std::uint64_t kFnvOffset = 1469598103934665603ULL;
 // The reader's limits: a log larger than this is refused before it is read
-// (the whole file is held in memory), and its step counts must lie in
-// [0, kMaxLogSteps] (the scenario format's largest plan).
-inline constexpr std::uint64_t kMaxLogBytes = std::uint64_t{16} << 30;  // 16 GiB
+// (the reader holds one record at a time, not the file: the bound only keeps
+// a corrupt size from meaning hours of reading), and its step counts must lie
+// in [0, kMaxLogSteps] (the scenario format's largest plan).
+inline constexpr std::uint64_t kMaxLogBytes = std::uint64_t{1} << 40;  // 1 TiB
 inline constexpr std::int64_t kMaxLogSteps = 1000000000;
 
 // "0x" and 16 lower-case hex digits.
@@ -103,7 +105,21 @@ class LogLayout {
   int index(const std::string& name) const;  // -1 when absent
   std::string toJson() const;  // the "fields" array as JSON text
   bool sameNamesAndTypes(const LogLayout& o) const;
-  void add(LogField f) { fields_.push_back(std::move(f)); }
+  void add(LogField f);
+
+  // Where the named groups are (from the field names, docs/logs.md): the
+  // world's q and v entries ("q.*", "v.*", in state order) and the external
+  // wrenches ("ext.<link>.tx" .. ".fz", six each). The field of q entry k,
+  // v entry k, and the first of wrench e; std::out_of_range beyond them.
+  int nq() const { return nq_; }
+  int nv() const { return nv_; }
+  std::size_t numExternal() const { return ext_first_.size(); }
+  int qField(int k) const;
+  int vField(int k) const;
+  int externalField(std::size_t e) const;
+  // The number of fields a world's record has (the one count: forWorld makes
+  // it, fill checks it).
+  static std::size_t fieldCount(const World& world, std::size_t ext_bodies);
 
   // Writes the record of the world's current state (after a step). ext holds
   // the wrench applied during that step to each ext body (world axes, about
@@ -115,6 +131,8 @@ class LogLayout {
  private:
   std::vector<LogField> fields_;
   std::size_t ext_count_ = 0;
+  int q_first_ = -1, nq_ = 0, v_first_ = -1, nv_ = 0;
+  std::vector<int> ext_first_;
 };
 
 // The per-step state hash is always the last field of a record ("hash").
@@ -146,10 +164,16 @@ class LogWriter {
   std::uint64_t run_hash_ = kFnvOffset;
 };
 
+class LogSource;  // where a LogReader's bytes are (a file, or bytes in memory)
+
+// Reads a log record by record: the prefix, header and trailer are held, the
+// records are read from the file when asked for (memory does not grow with
+// the log's length). Not for concurrent use from several threads (one record
+// buffer); copies share the open file.
 class LogReader {
  public:
-  // Reads and validates the whole file (magic, version, sizes, header,
-  // trailer, record steps, whole-run hash). Throws LogError.
+  // Opens and validates the file (magic, version, sizes, header, trailer,
+  // record steps, whole-run hash: one streaming pass). Throws LogError.
   explicit LogReader(const std::string& path);
   // The same checks on bytes already in memory; `source` names them in errors.
   LogReader(const std::string& source, std::vector<unsigned char> bytes);
@@ -167,24 +191,39 @@ class LogReader {
   std::uint64_t runHash() const { return run_hash_; }
   bool completed() const { return error_.empty(); }
   const std::string& error() const { return error_; }  // why the run stopped
-  std::size_t recordOffset(long i) const { return data_offset_ + static_cast<std::size_t>(i) * layout_.recordBytes(); }
+  std::uint64_t recordOffset(long i) const { return data_offset_ + static_cast<std::uint64_t>(i) * layout_.recordBytes(); }
 
-  const unsigned char* record(long i) const { return bytes_.data() + recordOffset(i); }
+  // Record i's recordBytes() bytes, valid until the next call on this reader
+  // (or a copy of it). Throws LogError when the file cannot be read.
+  const unsigned char* record(long i) const;
   std::uint64_t bits(long i, int field) const;
   double f64(long i, int field) const;
   std::int64_t i64(long i, int field) const;
   // Field value as text: shortest round-trip decimal for f64, integers as such.
   std::string text(long i, int field) const;
 
+  // Named fields of record i (the layout's, docs/logs.md): the step, the
+  // world's q entry k and v entry k (bits and value), external wrench e (of
+  // layout().numExternal(), world axes about the body origin) and the state
+  // hash. Throw std::out_of_range for an entry the layout does not have.
+  std::int64_t step(long i) const { return i64(i, 0); }
+  std::uint64_t qBits(long i, int k) const { return bits(i, layout_.qField(k)); }
+  double q(long i, int k) const { return f64(i, layout_.qField(k)); }
+  double v(long i, int k) const { return f64(i, layout_.vField(k)); }
+  Force external(long i, std::size_t e) const;
+  std::uint64_t stateHash(long i) const { return bits(i, static_cast<int>(layout_.size()) - 1); }
+
  private:
   void parse();
 
   std::string path_;
-  std::vector<unsigned char> bytes_;
+  std::shared_ptr<const LogSource> src_;
+  mutable std::vector<unsigned char> rec_;
+  mutable long rec_index_ = -1;
   std::string header_;
   LogLayout layout_;
   std::uint64_t model_hash_ = 0, run_hash_ = 0;
-  std::size_t data_offset_ = 0;
+  std::uint64_t data_offset_ = 0;
   long records_ = 0, first_step_ = 1;
   std::string error_;
 };
