@@ -24,6 +24,8 @@ PACKAGES=(
   "${DEMO_PACKAGES[@]}"
   liburdfdom-tools
   libgtest-dev libgmock-dev libbenchmark-dev
+  # GNU time: the peak-memory test of the streamed outputs (bench/memory_bound.sh).
+  time
   # The Python module (bindings/python) and its tests.
   python3-dev pybind11-dev python3-numpy python3-pytest
   # Sweeps on a Dask cluster (fulcrum.sweep(client=...), docs/sweeps.md) and their tests.

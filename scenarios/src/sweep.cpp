@@ -2,6 +2,7 @@
 // lines (docs/sweeps.md).
 #include "fulcrum/scenario/sweep.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -257,20 +258,25 @@ ScenarioSpec buildVariant(const SweepSpec& sp, const std::vector<std::size_t>& c
   }
 }
 
-// The summary.json keys a sweep can collect: top-level keys, then the keys of
-// "metrics" (also reachable as metrics.<name>), gains.<k>, model.<k>.
-const char* const kSummaryKeys[] = {"fell", "fell_reason", "fell_time_s", "duration_s", "planned_duration_s", "steps",
-                                    "controller_ticks", "run_hash", "metrics_kind"};
-const char* const kMetricKeys[] = {"torque_rms_error", "torque_rms_desired", "foot_lift_time_s", "zmp_max_offset_m",
-                                   "com_max_offset_m", "com_inside_support", "min_base_height_m",
-                                   "angular_momentum_rms", "window_end_s"};
-const char* const kNestedKeys[] = {"gains.k_px", "gains.k_py", "gains.k_vx", "gains.k_vy", "model.mass_kg",
-                                   "model.initial_com_height_m"};
+// The summary.json keys a sweep can collect (scenario.h's lists): top-level
+// keys with a scalar value, the keys of "metrics" (also reachable as
+// metrics.<name>) and the nested gains.<k>, model.<k>.
+bool objectKey(const std::string& k) { return k == "metrics" || k == "gains" || k == "model"; }
+
+std::vector<std::string> collectableKeys() {
+  std::vector<std::string> keys;
+  for (const std::string& k : summaryKeys())
+    if (!objectKey(k)) keys.push_back(k);
+  for (const std::string& k : metricKeys()) keys.push_back(k);
+  for (const std::string& k : summaryNestedKeys()) keys.push_back(k);
+  return keys;
+}
 
 bool knownMetric(const std::string& m) {
-  for (const char* k : kSummaryKeys) if (m == k) return true;
-  for (const char* k : kMetricKeys) if (m == k || m == std::string("metrics.") + k) return true;
-  for (const char* k : kNestedKeys) if (m == k) return true;
+  for (const std::string& k : collectableKeys())
+    if (m == k) return true;
+  for (const std::string& k : metricKeys())
+    if (m == "metrics." + k) return true;
   return false;
 }
 
@@ -306,6 +312,7 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
   const Ctx c{source};
   SweepSpec sp;
   sp.source = source;
+  sp.text = text;
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
@@ -405,9 +412,8 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
         c.fail(k, "'" + name + "' is always a column of results.csv", m[i]);
       if (!knownMetric(name)) {
         std::string list;
-        for (const char* x : kSummaryKeys) list += (list.empty() ? "" : ", ") + std::string(x);
-        for (const char* x : kMetricKeys) list += ", " + std::string(x);
-        for (const char* x : kNestedKeys) list += ", " + std::string(x);
+        for (const std::string& x : collectableKeys())
+          if (x != "state_hash" && x != "error" && x != "wall_time_s") list += (list.empty() ? "" : ", ") + x;
         c.fail(k, "unknown metric '" + name + "' (expected one of: " + list + ")", m[i]);
       }
       for (const std::string& prev : sp.metrics)
@@ -451,6 +457,34 @@ SweepSpec loadSweep(const std::string& path) {
   SweepSpec sp = parseSweepText(text, fs::path(path).filename().string(), (ec ? fs::path(path) : abs).parent_path().string());
   sp.path = ec ? path : abs.lexically_normal().string();
   return sp;
+}
+
+std::uint64_t sweepInputsHash(const SweepSpec& sp) {
+  auto add = [](std::uint64_t h, const std::string& s) {
+    const std::uint64_t n = s.size();
+    return sim::fnv1a(s.data(), s.size(), sim::fnv1a(&n, 8, h));
+  };
+  std::uint64_t h = add(add(sim::kFnvOffset, sp.text), sp.base_text);
+  // The model files: variant 0's, and every variant's when robot.urdf is swept.
+  bool model_swept = false;
+  for (const SweepParameter& p : sp.params) model_swept = model_swept || p.key == "robot.urdf";
+  for (const auto& [k, v] : sp.set) model_swept = model_swept || k == "robot.urdf";
+  std::vector<std::string> models;
+  for (std::size_t i = 0; i < (model_swept ? sp.count : std::min<std::size_t>(1, sp.count)); ++i) {
+    std::string m;
+    try {
+      m = variantScenario(sp, i).model_path;
+    } catch (const ScenarioError&) {
+      continue;  // a bad variant: its row is its error, a function of the texts
+    }
+    if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
+  }
+  for (const std::string& m : models) {
+    std::ifstream in(m, std::ios::binary);
+    if (!in) throw ScenarioError(sp.source + ": cannot read the model '" + m + "' (to hash the sweep's inputs)");
+    h = add(add(h, m), std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  }
+  return h;
 }
 
 void checkVariantCount(const SweepSpec& sp, bool yes) {
