@@ -25,5 +25,7 @@ export FULCRUM_TEST_TIME_SCALE=5  # the CLI tests' subprocess timeouts (tests/cl
 # the paper's experiments, 4-6 min each under the sanitizers; the same code runs
 # in the shorter scenario, balance and log tests), and the viewer's browser test
 # (the page's JavaScript does not change with the sanitizers; fulcrum view's C++
-# runs under them in viewer.cli).
-ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" --timeout 1800 -E '^install\.|^scenario\.paper\.|^viewer\.browser$'
+# runs under them in viewer.cli), and the peak-memory comparison (memory.*:
+# ASan's shadow memory is not the program's; the streaming code runs under the
+# sanitizers in the scenario and log tests).
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" --timeout 1800 -E '^install\.|^scenario\.paper\.|^viewer\.browser$|^memory\.'
