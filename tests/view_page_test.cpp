@@ -155,6 +155,44 @@ TEST(ViewPage, H1PageHasEveryMeshWithinItsSize) {
 
 // summary.json and signals.csv of another run beside a log: left out of the
 // page, with a warning naming the file and both run hashes.
+// A resumed run's log holds only the tail, while its summary.json's run hash
+// covers the whole run (the checkpoint carries the chain): the page keeps that
+// summary and its signals, and scenario::wholeRunHash gives the uninterrupted
+// run's hash from the resumed log.
+TEST(ViewPage, ResumedRunKeepsItsSummary) {
+  REQUIRE_PRESENT(fs::path(viewerDir()) / "node_modules/three/build/three.core.js", "npm ci in viewer/");
+  const fs::path whole = runKick("resume_whole", 0.3);
+  fulcrum::scenario::ScenarioSpec spec = fulcrum::scenario::loadScenario(FULCRUM_SOURCE_DIR "/scenarios/humanoid_kick.yaml");
+  fulcrum::scenario::setDuration(spec, 0.3);
+  fulcrum::scenario::RunOptions first;
+  first.out_dir = (scratch("resume_first") / "run").string();
+  first.quiet = true;
+  first.checkpoint_at = 500;
+  first.checkpoint_path = (scratch("resume_first") / "k.ckpt").string();
+  fulcrum::scenario::runScenario(spec, first);
+  fulcrum::scenario::RunOptions second;
+  second.out_dir = (scratch("resume_second") / "run").string();
+  second.quiet = true;
+  second.resume_path = first.checkpoint_path;
+  fulcrum::scenario::runScenario(spec, second);
+  const std::string hash = json::parse(slurp(whole / "summary.json"))["run_hash"];
+  ASSERT_EQ(json::parse(slurp(fs::path(second.out_dir) / "summary.json"))["run_hash"], hash);
+  const fulcrum::sim::LogReader resumed(second.out_dir + "/run.flog");
+  const fulcrum::sim::LogReader full((whole / "run.flog").string());
+  EXPECT_NE(fulcrum::sim::hex64(resumed.runHash()), hash);  // the tail's own chain
+  EXPECT_EQ(fulcrum::sim::hex64(fulcrum::scenario::wholeRunHash(resumed)), hash);
+  EXPECT_EQ(fulcrum::sim::hex64(fulcrum::scenario::wholeRunHash(full)), hash);
+  fulcrum::view::ViewOptions opt;
+  opt.viewer_dir = viewerDir();
+  opt.run = second.out_dir;
+  const fulcrum::view::ViewResult r = fulcrum::view::writeView(opt);
+  const json d = pageData(slurp(r.path));
+  EXPECT_TRUE(d["summary"].is_object());
+  ASSERT_FALSE(d["plots"].empty());
+  EXPECT_EQ(d["plots"][0]["title"], "Contact torque, desired vs measured [N m]");
+  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("run_hash"), std::string::npos) << w;
+}
+
 TEST(ViewPage, RefusesAnotherRunsSummaryAndSignals) {
   REQUIRE_PRESENT(fs::path(viewerDir()) / "node_modules/three/build/three.core.js", "npm ci in viewer/");
   const fs::path a = runKick("hash_a", 0.2), b = runKick("hash_b", 0.3);

@@ -534,6 +534,7 @@ class Metrics : public RunObserver {
     window_ticks = i(w[18]);
   }
 
+  static constexpr std::uint64_t kRunStateTag = 0x314D5452554E5246ULL;  // "FRNURTM1": the layout of save()
   std::uint64_t run_hash = sim::kFnvOffset;
   long ticks = 0;
   bool fell = false, window = true;
@@ -541,7 +542,6 @@ class Metrics : public RunObserver {
   double fell_time = -1.0, window_end = -1.0;
 
  private:
-  static constexpr std::uint64_t kRunStateTag = 0x314D5452554E5246ULL;  // "FRNURTM1": the layout of save()
   static constexpr std::size_t kRunStateWords = 19;
   static constexpr const char* kFellReasons[] = {"", "airborne", "com_height", "diverged"};
   std::uint64_t fellCode() const {
@@ -634,6 +634,29 @@ const std::vector<RunObserver*>& RunOutputs::observers() const { return impl_->o
 
 // The summary's keys in their order (docs/scenarios.md): the sweep's rows take
 // theirs from here.
+using ojson = nlohmann::ordered_json;
+
+std::uint64_t wholeRunHash(const sim::LogReader& log) {
+  std::uint64_t run = log.runHash();
+  const ojson h = ojson::parse(log.header(), nullptr, false);
+  const ojson none;
+  const ojson& start = h.is_object() && h.contains("start_checkpoint") ? h["start_checkpoint"] : none;
+  if (!start.is_string() || start.get<std::string>().empty()) return run;
+  sim::Checkpoint ck;
+  try {
+    ck = sim::decodeCheckpoint(sim::fromHex(start.get<std::string>()), log.path() + ": start_checkpoint");
+  } catch (const std::invalid_argument& e) {
+    throw sim::LogError(log.path() + ": start_checkpoint: " + e.what());
+  }
+  if (ck.run_state.size() < 2 || ck.run_state[0] != Metrics::kRunStateTag) return run;  // no run state: the log's own
+  run = ck.run_state[1];
+  for (long i = 0; i < log.numRecords(); ++i) {
+    const std::uint64_t s = log.stateHash(i);
+    run = sim::fnv1a(&s, 8, run);
+  }
+  return run;
+}
+
 const std::vector<std::string>& summaryKeys() {
   static const std::vector<std::string> keys = {
       "scenario", "scenario_path", "fell", "fell_reason", "fell_time_s", "duration_s", "planned_duration_s", "steps",

@@ -265,7 +265,8 @@ RunOutputsRead readRunOutputs(const fs::path& folder, const sim::LogReader& log,
     } catch (const json::exception& e) {
       inputError(sum_path.string() + ": not valid JSON: " + e.what());
     }
-    const std::string log_hash = sim::hex64(log.runHash());
+    // A resumed run's log holds the tail; its summary's run hash covers the whole run.
+    const std::string log_hash = sim::hex64(scenario::wholeRunHash(log));
     const json h = r.summary.is_object() ? r.summary.value("run_hash", json(nullptr)) : json(nullptr);
     const std::string sum_hash = h.is_string() ? h.get<std::string>() : "(none)";
     if (sum_hash != log_hash) {

@@ -419,6 +419,13 @@ class RunOutputs {
   friend struct RunOutputsAccess;  // runScenario's and runScenarioMetrics' (outputs.cpp)
 };
 
+// The run hash summary.json reports for the run a log records: the log's own
+// run hash (the chain of its records' state hashes) for a run from its start;
+// for a resumed run, whose log holds only the tail, the same chain continued
+// from the run hash its start checkpoint carries. Throws sim::LogError when the
+// header's start checkpoint does not decode.
+std::uint64_t wholeRunHash(const sim::LogReader& log);
+
 // The keys of summary.json (docs/scenarios.md) in their order, the headline
 // metrics of a kind (repeated at the top level after "view"), and the keys of
 // its "metrics" object.
