@@ -33,8 +33,8 @@ namespace fulcrum::test {
 namespace {
 
 namespace fs = std::filesystem;
-using sim::LogError;
-using sim::LogReader;
+using io::LogError;
+using io::LogReader;
 
 const std::string kScenario = std::string(FULCRUM_SOURCE_DIR) + "/scenarios/pendulum_moving_floor_2dof.yaml";
 
@@ -236,7 +236,7 @@ TEST(Faults, FullDiskWhileWritingACheckpointOrCsv) {
   // so write the checkpoint through the library in a child with the limit.
   scenario::Runner run(scenario::loadScenario(kScenario));
   for (int i = 0; i < 10; ++i) ASSERT_EQ(run.step(), sim::StepStatus::Ok);
-  const sim::Checkpoint ck = run.checkpoint();
+  const io::Checkpoint ck = run.checkpoint();
   const std::string ck_path = scratchFile("full.ckpt");
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -244,7 +244,7 @@ TEST(Faults, FullDiskWhileWritingACheckpointOrCsv) {
     const rlimit lim{100, 100};
     ::setrlimit(RLIMIT_FSIZE, &lim);
     try {
-      sim::writeCheckpoint(ck_path, ck);
+      io::writeCheckpoint(ck_path, ck);
     } catch (const LogError& e) {
       const std::string what = e.what();
       ::_exit(what.find(ck_path) != std::string::npos && what.find("File too large") != std::string::npos &&
@@ -259,8 +259,8 @@ TEST(Faults, FullDiskWhileWritingACheckpointOrCsv) {
   EXPECT_EQ(WEXITSTATUS(st), 7) << "8: the message does not name the file and the cause; 9: no error";
   EXPECT_FALSE(fs::exists(ck_path));
   // Without the limit the same checkpoint is written and reads back.
-  sim::writeCheckpoint(ck_path, ck);
-  EXPECT_EQ(sim::readCheckpoint(ck_path).state_hash, ck.state_hash);
+  io::writeCheckpoint(ck_path, ck);
+  EXPECT_EQ(io::readCheckpoint(ck_path).state_hash, ck.state_hash);
 }
 
 // ---- numerical edge cases ----------------------------------------------------

@@ -122,7 +122,7 @@ TEST(Locale, NumberReadersAndWritersIgnoreTheLocale) {
   EXPECT_EQ(formatNumber(0.1), "0.10000000000000001");
   EXPECT_EQ(formatGeneral(1.0 / 3.0, 6), "0.333333");
   EXPECT_EQ(formatFixed(2.5, 3), "2.500");
-  EXPECT_EQ(sim::shortest(0.00025), "0.00025");
+  EXPECT_EQ(io::shortest(0.00025), "0.00025");
   EXPECT_EQ(control::parseNumberList("1, 0.5,2.25", "num"), (std::vector<double>{1.0, 0.5, 2.25}));
   // A scenario's numbers, and the message of a bad one, as in the "C" locale.
   const std::string urdf = std::string(FULCRUM_SOURCE_DIR) + "/robots/models/paper_pendulum.urdf";

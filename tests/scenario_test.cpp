@@ -366,7 +366,7 @@ TEST(ScenarioRun, SameScenarioTwiceGivesTheSameStateHash) {
   fulcrum::scenario::Runner r(spec);
   for (long k = 0; k < r.plannedSteps(); ++k) ASSERT_EQ(r.step(), fulcrum::sim::StepStatus::Ok);
   EXPECT_EQ(r.stepCount(), r.plannedSteps());
-  EXPECT_EQ(fulcrum::sim::hex64(r.world().stateHash()), sa["state_hash"].get<std::string>());
+  EXPECT_EQ(fulcrum::io::hex64(r.world().stateHash()), sa["state_hash"].get<std::string>());
 }
 
 // --checkpoint-at K then --resume: the resumed run's summary.json is the
@@ -477,7 +477,7 @@ TEST(ScenarioMetrics, FreeFallIsLiftedThroughoutAndFallsAirborne) {
 TEST(ScenarioMetrics, PushAtALinkOffsetActsAtThatPoint) {
   const std::string out = scratchFile("hover");
   runScenario(kData + "pendulum_hover.yaml", out);
-  const fulcrum::sim::LogReader log(out + "/run.flog");
+  const fulcrum::io::LogReader log(out + "/run.flog");
   // First step: the upper link's CoM is at (0, 0, 0.5 + 0.12 + 0.2) in the world,
   // 0.2 above the link's origin; the recorded wrench is about the link origin
   // (world axes), so a force (1, 0, 27.468) there has the moment (0, 0.2, 0).

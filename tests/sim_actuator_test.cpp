@@ -258,8 +258,9 @@ TEST(SimActuator, EffortLimitRespected) {
 }
 
 // The implicit servo damping applies tau(v) - dt K qdd; with qdd opposing the
-// servo (a load torque larger than the limit drags the joint back) that used to
-// pass the limit (0.507 N m for a 0.5 N m limit at dt = 0.25 ms, 0.545 at 2 ms).
+// servo (a load torque larger than the limit drags the joint back), applying it
+// after the clamp would pass the limit (0.507 N m for a 0.5 N m limit at
+// dt = 0.25 ms, 0.545 at 2 ms).
 // The applied torque must stay within the limit and reach it exactly.
 TEST(SimActuator, ImplicitServoDampingRespectsTheEffortLimit) {
   const double limit = 0.5;

@@ -2,7 +2,7 @@
 // determinism in one process and across processes, bit-exact replay and its
 // detection of a one-bit change, checkpoint/restore (in process and in a fresh
 // process), the divergence guard's complete log, atomic writes, CSV export
-// checked against an in-process run, logs of JSON scenarios (Fulcrum 0.1) refused,
+// checked against an in-process run, logs of JSON scenarios (log format 1) refused,
 // and bad logs / scenarios / models.
 // Fixtures: tests/data/sim/ (they use robots/models/pendulum_foot.urdf).
 #include <algorithm>
@@ -25,6 +25,7 @@
 
 #include "cli_run.h"
 #include "fulcrum/io/log.h"
+#include "fulcrum/scenario/replay.h"
 #include "fulcrum/scenario/scenario.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "test_util.h"
@@ -34,6 +35,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace fulcrum::sim;
+using namespace fulcrum::io;
 using fulcrum::scenario::Runner;
 using fulcrum::scenario::ScenarioError;
 using fulcrum::scenario::ScenarioSpec;
@@ -356,6 +358,55 @@ TEST(SimLog, ReplayReportsAOneBitChangeWithItsStepAndQuantity) {
     EXPECT_EQ(r.out.rfind(expect, 0), 0u) << "expected: " << expect << "\ngot: " << r.out;
     EXPECT_EQ(lines(r.out).size(), 1u) << r.out;
   }
+}
+
+// The driver behind `fulcrum replay` and `fulcrum view`, as an embedder calls it:
+// every record matched, the callback sees each record in order and can stop the
+// replay, and a one-bit change is a Differs result naming the step and field.
+TEST(SimLog, ReplayLogDriverMatchesStopsAndReportsTheFirstDifference) {
+  const std::string dir = outDir("driver"), log = logIn(dir);
+  runOk(kStand, dir, {"--quiet"});
+  const LogReader reader(log);
+  ASSERT_GT(reader.numRecords(), 1000);
+  {
+    auto run = fulcrum::scenario::makeReplayRunner(reader.header(), log);
+    long expected = 0;
+    bool in_order = true;
+    const fulcrum::scenario::ReplayResult r = fulcrum::scenario::replayLog(*run, reader, [&](long i) {
+      in_order = in_order && i == expected && run->world().state().step == reader.firstStep() + i;
+      ++expected;
+      return true;
+    });
+    EXPECT_EQ(r.outcome, fulcrum::scenario::ReplayResult::Outcome::Identical);
+    EXPECT_EQ(r.steps, reader.numRecords());
+    EXPECT_EQ(expected, reader.numRecords());
+    EXPECT_TRUE(in_order);
+    EXPECT_EQ(run->stateHash(), reader.bits(reader.numRecords() - 1, reader.layout().index("hash")));
+  }
+  {
+    auto run = fulcrum::scenario::makeReplayRunner(reader.header(), log);
+    const fulcrum::scenario::ReplayResult r =
+        fulcrum::scenario::replayLog(*run, reader, [&](long i) { return i < 99; });
+    EXPECT_EQ(r.outcome, fulcrum::scenario::ReplayResult::Outcome::Stopped);
+    EXPECT_EQ(r.steps, 100);
+    EXPECT_EQ(run->world().state().step, reader.firstStep() + 99);
+  }
+  std::string bytes = readWhole(log);
+  const int field = reader.layout().index("q.knee");
+  ASSERT_GE(field, 0);
+  const std::size_t off = reader.recordOffset(700) + 8 * static_cast<std::size_t>(field);
+  bytes[off] = static_cast<char>(bytes[off] ^ 1);
+  const std::string bad = scratchFile("driver_flipped.flog");
+  writeBytes(bad, bytes);
+  const LogReader flipped(bad);
+  auto run = fulcrum::scenario::makeReplayRunner(flipped.header(), bad);
+  long calls = 0;
+  const fulcrum::scenario::ReplayResult r = fulcrum::scenario::replayLog(*run, flipped, [&](long) { return ++calls, true; });
+  EXPECT_EQ(r.outcome, fulcrum::scenario::ReplayResult::Outcome::Differs);
+  EXPECT_EQ(r.step, flipped.firstStep() + 700);
+  EXPECT_EQ(r.steps, 700);
+  EXPECT_EQ(calls, 700);
+  EXPECT_EQ(r.what.rfind("q[joint 'knee'] ", 0), 0u) << r.what;
 }
 
 // =====================================================================================
@@ -815,15 +866,15 @@ TEST(SimLog, MissingScenarioAndUsageErrors) {
   expectOneLineError(runCli({"run"}), 2, {"scenario"});
   expectOneLineError(runCli({"replay"}), 2, {"log"});
   expectOneLineError(runCli({"rn", kStand}), 2, {"unknown command 'rn'", "run"});
-  // `simulate` is gone: the message says what to use instead.
+  // An unknown command that names an old one: the message says what to use.
   expectOneLineError(runCli({"simulate", kStand}), 2, {"unknown command 'simulate'", "fulcrum run"});
 }
 
 // =====================================================================================
-// Logs written by earlier paths
+// Logs of other scenario formats
 
-// A log as Fulcrum 0.1's `fulcrum simulate` wrote it for a JSON scenario (the
-// header has the scenario document under "scenario", no "scenario_format"),
+// A log of a JSON scenario (log format 1, engine version 0.1.0 in its header:
+// the scenario document under "scenario", no "scenario_format"),
 // built here byte by byte: prefix, header, no records, trailer.
 std::string jsonScenarioLog() {
   const std::string header =
@@ -870,9 +921,8 @@ TEST(SimLog, ALogOfAJsonScenarioIsRefusedNamingItsFormat) {
   }
 }
 
-// A log of a YAML scenario written before the one rule set (no
-// "scenario_schema" in the header) still replays: the header is what this
-// build wrote then, minus that key.
+// A log of a YAML scenario whose header has no "scenario_schema" key still
+// replays: the header is what this build writes, minus that key.
 TEST(SimLog, AYamlLogWithoutTheSchemaKeyStillReplays) {
   const std::string dir = outDir("old_yaml"), log = logIn(dir);
   runOk(kStand, dir, {"--quiet"});

@@ -93,18 +93,18 @@ TEST(SweepFile, SeededDrawsAreTheDocumentedOnes) {
   std::mt19937_64 g(7);
   for (int k = 0; k < 4; ++k) {
     const double u = static_cast<double>(g() >> 11) * 0x1.0p-53;
-    EXPECT_EQ(sp.params[0].values[k], sim::shortest(20.0 * u));
+    EXPECT_EQ(sp.params[0].values[k], io::shortest(20.0 * u));
   }
   std::mt19937_64 h(8);
   for (int k = 0; k < 4; ++k) {
     const double u1 = 1.0 - static_cast<double>(h() >> 11) * 0x1.0p-53;
     const double u2 = static_cast<double>(h() >> 11) * 0x1.0p-53;
-    EXPECT_EQ(sp.params[1].values[k], sim::shortest(1.0 + 0.1 * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2)));
+    EXPECT_EQ(sp.params[1].values[k], io::shortest(1.0 + 0.1 * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2)));
   }
   std::mt19937_64 s(9);
   for (int k = 0; k < 2; ++k) {
     const double u = static_cast<double>(s() >> 11) * 0x1.0p-53;
-    EXPECT_EQ(sp.params[2].values[k], sim::shortest(1.0 + std::floor(u * 1000.0)));
+    EXPECT_EQ(sp.params[2].values[k], io::shortest(1.0 + std::floor(u * 1000.0)));
   }
   // Zipped: variant 2k and 2k+1 share the k-th amplitude and frequency.
   EXPECT_EQ(variantChoice(sp, 5), (std::vector<std::size_t>{2, 2, 1}));
@@ -355,7 +355,7 @@ TEST(SweepCli, ResumeRefusesAnotherSweepsFile) {
   fs::create_directories(out);
   std::ofstream(out + "/results.csv.partial") << "index,something,else\n0,1,2\n";
   std::ofstream(out + "/results.inputs")
-      << "fulcrum sweep inputs " << fulcrum::sim::hex64(sweepInputsHash(loadSweep(kGrid))) << "\n";
+      << "fulcrum sweep inputs " << fulcrum::io::hex64(sweepInputsHash(loadSweep(kGrid))) << "\n";
   const CliRun r = runCli({"sweep", kGrid, "--out", out, "--resume"});
   EXPECT_TRUE(r.exited && r.status == 1);
   EXPECT_NE(r.err.find("results.csv.partial: its header is not this sweep's"), std::string::npos) << r.err;

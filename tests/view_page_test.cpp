@@ -57,6 +57,23 @@ json pageData(const std::string& html) {
   return json::parse(text);
 }
 
+// A page written and its data.
+struct Page {
+  fulcrum::view::ViewResult result;
+  json data;
+};
+Page writePage(const fulcrum::view::ViewOptions& opt) {
+  fulcrum::view::ViewResult r = fulcrum::view::writeView(opt);
+  json d = pageData(slurp(r.path));
+  return {std::move(r), std::move(d)};
+}
+// The page's first plot has this title; fatal when it has no plots (call it
+// in ASSERT_NO_FATAL_FAILURE).
+void expectFirstPlot(const json& d, const std::string& title) {
+  ASSERT_FALSE(d["plots"].empty());
+  EXPECT_EQ(d["plots"][0]["title"], title);
+}
+
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("fulcrum_view_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
@@ -177,19 +194,17 @@ TEST(ViewPage, ResumedRunKeepsItsSummary) {
   fulcrum::scenario::runScenario(spec, second);
   const std::string hash = json::parse(slurp(whole / "summary.json"))["run_hash"];
   ASSERT_EQ(json::parse(slurp(fs::path(second.out_dir) / "summary.json"))["run_hash"], hash);
-  const fulcrum::sim::LogReader resumed(second.out_dir + "/run.flog");
-  const fulcrum::sim::LogReader full((whole / "run.flog").string());
-  EXPECT_NE(fulcrum::sim::hex64(resumed.runHash()), hash);  // the tail's own chain
-  EXPECT_EQ(fulcrum::sim::hex64(fulcrum::scenario::wholeRunHash(resumed)), hash);
-  EXPECT_EQ(fulcrum::sim::hex64(fulcrum::scenario::wholeRunHash(full)), hash);
+  const fulcrum::io::LogReader resumed(second.out_dir + "/run.flog");
+  const fulcrum::io::LogReader full((whole / "run.flog").string());
+  EXPECT_NE(fulcrum::io::hex64(resumed.runHash()), hash);  // the tail's own chain
+  EXPECT_EQ(fulcrum::io::hex64(fulcrum::scenario::wholeRunHash(resumed)), hash);
+  EXPECT_EQ(fulcrum::io::hex64(fulcrum::scenario::wholeRunHash(full)), hash);
   fulcrum::view::ViewOptions opt;
   opt.viewer_dir = viewerDir();
   opt.run = second.out_dir;
-  const fulcrum::view::ViewResult r = fulcrum::view::writeView(opt);
-  const json d = pageData(slurp(r.path));
+  const auto [r, d] = writePage(opt);
   EXPECT_TRUE(d["summary"].is_object());
-  ASSERT_FALSE(d["plots"].empty());
-  EXPECT_EQ(d["plots"][0]["title"], "Contact torque, desired vs measured [N m]");
+  ASSERT_NO_FATAL_FAILURE(expectFirstPlot(d, "Contact torque, desired vs measured [N m]"));
   for (const std::string& w : r.warnings) EXPECT_EQ(w.find("run_hash"), std::string::npos) << w;
 }
 
@@ -201,11 +216,9 @@ TEST(ViewPage, RefusesAnotherRunsSummaryAndSignals) {
   // Its own files: the summary and the CSV plots are in the page.
   opt.run = b.string();
   {
-    const fulcrum::view::ViewResult r = fulcrum::view::writeView(opt);
-    const json d = pageData(slurp(r.path));
+    const auto [r, d] = writePage(opt);
     EXPECT_TRUE(d["summary"].is_object());
-    ASSERT_FALSE(d["plots"].empty());
-    EXPECT_EQ(d["plots"][0]["title"], "Contact torque, desired vs measured [N m]");
+    ASSERT_NO_FATAL_FAILURE(expectFirstPlot(d, "Contact torque, desired vs measured [N m]"));
     for (const std::string& w : r.warnings) EXPECT_EQ(w.find("run_hash"), std::string::npos) << w;
   }
   // Run a's summary.json and signals.csv beside run b's log.
@@ -216,11 +229,9 @@ TEST(ViewPage, RefusesAnotherRunsSummaryAndSignals) {
   fs::copy_file(a / "summary.json", b / "summary.json", fs::copy_options::overwrite_existing);
   fs::copy_file(a / "signals.csv", b / "signals.csv", fs::copy_options::overwrite_existing);
   {
-    const fulcrum::view::ViewResult r = fulcrum::view::writeView(opt);
-    const json d = pageData(slurp(r.path));
+    const auto [r, d] = writePage(opt);
     EXPECT_TRUE(d["summary"].is_null());
-    ASSERT_FALSE(d["plots"].empty());
-    EXPECT_EQ(d["plots"][0]["title"], "F/T torque (log) [N m]");
+    ASSERT_NO_FATAL_FAILURE(expectFirstPlot(d, "F/T torque (log) [N m]"));
     int named = 0;
     for (const std::string& w : r.warnings)
       if (w.find((b / "summary.json").string() + ": run_hash " + hash_a + " is not the log's") == 0 && w.find(hash_b) != std::string::npos &&
@@ -237,10 +248,8 @@ TEST(ViewPage, RefusesAnotherRunsSummaryAndSignals) {
   fs::copy_file(b.parent_path() / "b_signals.csv", a / "signals.csv", fs::copy_options::overwrite_existing);
   opt.run = a.string();
   {
-    const fulcrum::view::ViewResult r = fulcrum::view::writeView(opt);
-    const json d = pageData(slurp(r.path));
-    ASSERT_FALSE(d["plots"].empty());
-    EXPECT_EQ(d["plots"][0]["title"], "F/T torque (log) [N m]");
+    const auto [r, d] = writePage(opt);
+    ASSERT_NO_FATAL_FAILURE(expectFirstPlot(d, "F/T torque (log) [N m]"));
     int named = 0;
     for (const std::string& w : r.warnings)
       named += w.rfind((a / "signals.csv").string() + ": its rows (t ", 0) == 0 && w.find("are not the log's run") != std::string::npos;

@@ -20,7 +20,7 @@ namespace {
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{512} << 20;  // 512 MiB
 }
 
-std::string oneLine(std::string s) { return sim::oneLine(std::move(s)); }
+std::string oneLine(std::string s) { return io::oneLine(std::move(s)); }
 
 std::string dataDir() {
   if (const char* env = std::getenv("FULCRUM_DATA_DIR"); env && *env) return env;
@@ -118,8 +118,8 @@ std::string inertiaFlags(const InertiaPolicy& p) {
 
 void writeOutputFile(const std::string& path, const std::string& text) {
   try {
-    sim::writeFileAtomic(path, text);
-  } catch (const sim::LogError& e) {
+    io::writeFileAtomic(path, text);
+  } catch (const io::LogError& e) {
     std::string why = e.what();
     if (why.rfind(path + ": ", 0) == 0) why = why.substr(path.size() + 2);
     throw InputError(path + ": cannot write output file: " + why);

@@ -45,7 +45,7 @@ void addModelLoadFlags(CLI::App* cmd, ModelLoadOptions& o);
 // The flags that give a policy, as one would type them ("" for the default).
 std::string inertiaFlags(const InertiaPolicy& p);
 
-// Writes an output file completely or not at all (fulcrum::sim::writeFileAtomic:
+// Writes an output file completely or not at all (fulcrum::io::writeFileAtomic:
 // a temporary file, fsync, rename). Throws InputError "<path>: cannot write
 // output file: <why>".
 void writeOutputFile(const std::string& path, const std::string& text);

@@ -82,7 +82,7 @@ int RunCommand::run() const {
     opt.checkpoint_path = checkpoint_;
     opt.resume_path = resume_;
     if (checkpoint_at_ >= 0) {
-      const long start = resume_.empty() ? 0 : sim::readCheckpoint(resume_).state.step;
+      const long start = resume_.empty() ? 0 : io::readCheckpoint(resume_).state.step;
       if (checkpoint_at_ < start || checkpoint_at_ > spec.steps)
         throw UsageError("--checkpoint-at " + std::to_string(checkpoint_at_) + " is outside the run's steps " +
                          std::to_string(start) + " to " + std::to_string(spec.steps));
@@ -105,9 +105,9 @@ int RunCommand::run() const {
     }
     if (res.error.empty() && (figures_ || spec.outputs.figures)) figures(opt.out_dir, quiet_);
     if (view_) {
-      ViewOptions vo;
+      view::ViewOptions vo;
       vo.run = opt.out_dir;
-      const ViewResult vr = writeView(vo);
+      const view::ViewResult vr = writePage(vo);
       for (const std::string& w : vr.warnings) std::cerr << "fulcrum: warning: " << oneLine(w) << "\n";
       if (!quiet_) std::cout << "wrote " << vr.path << "\n";
     }
@@ -121,7 +121,7 @@ int RunCommand::run() const {
     return kExitOk;
   } catch (const scenario::ScenarioError& e) {
     throw InputError(oneLine(e.what()));
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     throw InputError(oneLine(e.what()));
   }
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fulcrum/io/log.h"
+#include "fulcrum/scenario/replay.h"
 #include "fulcrum/scenario/scenario.h"
 #include "fulcrum/version.h"
 #include "common.h"
@@ -21,6 +22,7 @@ namespace fulcrum::cli {
 namespace {
 
 using namespace fulcrum::sim;
+using namespace fulcrum::io;
 using scenario::ScenarioError;
 
 // Library errors become the CLI's input errors (exit 1, one line).
@@ -33,25 +35,6 @@ int guarded(F&& f) {
   } catch (const ScenarioError& e) {
     throw InputError(oneLine(e.what()));
   }
-}
-
-std::string bitsText(std::uint64_t bits, FieldType type) {
-  switch (type) {
-    case FieldType::F64: {
-      double d;
-      std::memcpy(&d, &bits, 8);
-      return shortest(d);
-    }
-    case FieldType::I64: return std::to_string(static_cast<std::int64_t>(bits));
-    case FieldType::U64: return std::to_string(bits);
-  }
-  return "";
-}
-
-std::uint64_t wordAt(const unsigned char* rec, std::size_t i) {
-  std::uint64_t x;
-  std::memcpy(&x, rec + 8 * i, 8);
-  return x;
 }
 
 int replay(const LogReader& log, const ModelLoadOptions& load) {
@@ -67,108 +50,21 @@ int replay(const LogReader& log, const ModelLoadOptions& load) {
                      (recorded.empty() ? std::string("the default inertia policy (no flags)") : "'" + recorded + "'") +
                      ", not '" + asked + "'; replay always uses the recorded policy (drop the flags or give the same)");
   for (const std::string& w : run.modelWarnings()) std::cerr << "fulcrum: warning: " << oneLine(w) << "\n";
-  World& world = run.world();
-  if (run.modelHash() != log.modelHash()) {
-    std::string why;
-    const std::string numbers = hex64(modelHash(world.model()));
-    if (log.headerString("model_numbers_hash") == numbers) why = "; the URDF text changed, not the model's numbers";
-    else why = "; the model's numbers changed";
-    throw InputError(log.path() + ": model hash mismatch: the log was recorded with " + hex64(log.modelHash()) + ", " +
-                     run.spec().model_path + " now gives " + hex64(run.modelHash()) + why);
-  }
   const std::string engine = log.headerString("engine_version");
   if (engine != fulcrum::kVersion)
     std::cerr << "fulcrum: warning: " << log.path() << " was written by engine " << (engine.empty() ? "?" : engine)
               << ", this is " << fulcrum::kVersion << " (bit-identity is only promised for the same binary)\n";
-  const std::string start_hex = log.headerString("start_checkpoint");
-  if (!start_hex.empty()) {
-    std::string bytes;
-    try {
-      bytes = fromHex(start_hex);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(log.path() + ": corrupt header: start_checkpoint: " + e.what());
-    }
-    const std::string src = log.path() + " (start checkpoint)";
-    run.restore(decodeCheckpoint(bytes, src), src);
+  const scenario::ReplayResult r = scenario::replayLog(run, log);
+  if (r.outcome == scenario::ReplayResult::Outcome::Differs) {
+    std::cout << "differs at step " << r.step << " (t = " << shortest(r.t) << " s): " << r.what << "\n";
+    return kExitBadInput;
   }
-  if (world.state().step != log.firstStep() - 1)
-    throw InputError(log.path() + ": the log starts at step " + std::to_string(log.firstStep()) + ", the replay at " +
-                     std::to_string(world.state().step + 1));
-
-  const LogLayout layout = LogLayout::forWorld(world, run.externalBodies(), run.externalNames());
-  if (!layout.sameNamesAndTypes(log.layout())) {
-    std::size_t i = 0;
-    const auto& a = log.layout().fields();
-    const auto& b = layout.fields();
-    while (i < a.size() && i < b.size() && a[i].name == b[i].name && a[i].type == b[i].type) ++i;
-    throw InputError(log.path() + ": the record layout differs from what this build writes for the scenario (field " +
-                     std::to_string(i) + ": '" + (i < a.size() ? a[i].name : "(end)") + "' in the log, '" +
-                     (i < b.size() ? b[i].name : "(end)") + "' here)");
-  }
-  // Where the recorded external inputs are.
-  std::vector<int> ext_field;
-  for (const std::string& n : run.externalNames()) ext_field.push_back(layout.index("ext." + n + ".tx"));
-  std::vector<Force> ext(ext_field.size(), Force::Zero());
-  std::vector<unsigned char> rec(layout.recordBytes());
-  const std::size_t nf = layout.size();
-
-  // The recorded inputs are fed back to the World, and a run only ever applies
-  // finite wrenches: every record is checked before the first step, so a
-  // corrupt input is reported as such, not as the divergence it would cause.
-  for (long i = 0; i < log.numRecords(); ++i)
-    for (std::size_t e = 0; e < ext_field.size(); ++e)
-      for (int c = 0; c < 6; ++c) {
-        const double x = log.f64(i, ext_field[e] + c);
-        if (!std::isfinite(x))
-          throw InputError(log.path() + ": corrupt record " + std::to_string(i) + " (step " +
-                           std::to_string(log.firstStep() + i) + "): " +
-                           layout.fields()[static_cast<std::size_t>(ext_field[e] + c)].name + " = " + shortest(x) +
-                           " is not finite");
-      }
-
-  for (long i = 0; i < log.numRecords(); ++i) {
-    const long step = log.firstStep() + i;
-    for (std::size_t e = 0; e < ext_field.size(); ++e)
-      for (int c = 0; c < 6; ++c) ext[e].m[c] = log.f64(i, ext_field[e] + c);
-    if (run.step(ext) != StepStatus::Ok) {
-      std::cout << "differs at step " << step << " (t = " << shortest(world.state().t + world.config().dt)
-                << " s): the replay diverged (" << oneLine(run.lastError()) << "), the log did not\n";
-      return kExitBadInput;
-    }
-    layout.fill(world, ext, rec.data());
-    const unsigned char* logged = log.record(i);
-    for (std::size_t f = 0; f < nf; ++f) {
-      const std::uint64_t a = wordAt(logged, f), b = wordAt(rec.data(), f);
-      if (a == b) continue;
-      const LogField& fd = layout.fields()[f];
-      std::cout << "differs at step " << step << " (t = " << shortest(world.state().t) << " s): " << fd.label << " "
-                << hex64(a) << " != " << hex64(b) << " (log " << bitsText(a, fd.type) << ", replay "
-                << bitsText(b, fd.type) << ")\n";
-      return kExitBadInput;
-    }
-  }
-  if (!log.completed()) {
-    // The run stopped on a divergence: the next step must diverge the same way
-    // (its external input is the scenario's script: it was never recorded).
-    const long step = log.firstStep() + log.numRecords();
-    const double t = static_cast<double>(step) * world.config().dt;
-    const std::string replayed = run.step() == StepStatus::Ok ? std::string() : run.lastError();
-    if (replayed.empty()) {
-      std::cout << "differs at step " << step << " (t = " << shortest(t) << " s): the log records a divergence ("
-                << oneLine(log.error()) << "), the replay did not diverge\n";
-      return kExitBadInput;
-    }
-    if (replayed != log.error()) {
-      std::cout << "differs at step " << step << " (t = " << shortest(t) << " s): the log records the divergence '"
-                << oneLine(log.error()) << "', the replay '" << oneLine(replayed) << "'\n";
-      return kExitBadInput;
-    }
-    std::cout << "identical: " << log.numRecords() << " steps, then the recorded divergence: " << oneLine(log.error())
-              << "\n";
+  if (r.diverged_as_recorded) {
+    std::cout << "identical: " << r.steps << " steps, then the recorded divergence: " << oneLine(log.error()) << "\n";
     return kExitOk;
   }
-  std::cout << "identical: " << log.numRecords() << " steps (" << log.firstStep() << " to "
-            << log.firstStep() + log.numRecords() - 1 << "), run hash " << hex64(log.runHash()) << "\n";
+  std::cout << "identical: " << r.steps << " steps (" << log.firstStep() << " to " << log.firstStep() + r.steps - 1
+            << "), run hash " << hex64(log.runHash()) << "\n";
   return kExitOk;
 }
 

@@ -21,7 +21,7 @@ struct ReplayOptions {
 };
 int runReplay(const ReplayOptions& opt);
 // The same on a log already read (the log fuzz target).
-int replayLog(const sim::LogReader& log, const ModelLoadOptions& load = {});
+int replayLog(const io::LogReader& log, const ModelLoadOptions& load = {});
 
 struct LogCsvOptions {
   std::string log;

@@ -128,7 +128,7 @@ int SweepCommand::run() const {
     // What every row depends on (the sweep text, the base scenario, the model
     // bytes), beside the results: --resume refuses rows of other inputs.
     const std::string inputs_path = (fs::path(out_) / "results.inputs").string();
-    const std::string inputs = "fulcrum sweep inputs " + sim::hex64(scenario::sweepInputsHash(sp)) + "\n";
+    const std::string inputs = "fulcrum sweep inputs " + io::hex64(scenario::sweepInputsHash(sp)) + "\n";
     auto checkInputs = [&](const std::string& results) {
       std::ifstream in(inputs_path, std::ios::binary);
       const std::string have((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

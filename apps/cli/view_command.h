@@ -12,27 +12,17 @@
 #include <CLI/CLI.hpp>
 
 #include "common.h"
+#include "fulcrum/view/view.h"
 
 namespace fulcrum::cli {
 
-struct ViewOptions {
-  std::string run;         // run folder or .flog
-  std::string out;         // default: <folder of the log>/view.html
-  double fps = 60.0;
-  std::string signals;     // comma-separated signal names ("" : the default plots)
-  std::string viewer_dir;  // default: $FULCRUM_VIEWER_DIR, else <data dir>/viewer
+struct ViewCommandOptions {
+  view::ViewOptions view;  // the page (fulcrum/view/view.h)
   bool quiet = false;
 };
 
-struct ViewResult {
-  std::string path;        // the page written
-  std::size_t bytes = 0;
-  long frames = 0;
-  std::vector<std::string> warnings;
-};
-
-// Builds and writes the page (atomically). Throws InputError / UsageError.
-ViewResult writeView(const ViewOptions& opt);
+// view::writeView, its errors as the CLI's: throws InputError / UsageError.
+view::ViewResult writePage(const view::ViewOptions& opt);
 
 class ViewCommand {
  public:
@@ -42,7 +32,7 @@ class ViewCommand {
 
  private:
   CLI::App* cmd_;
-  ViewOptions opt_;
+  ViewCommandOptions opt_;
 };
 
 }  // namespace fulcrum::cli

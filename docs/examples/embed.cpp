@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
         return 1;
       }
     std::printf("scenario %s: t = %g s, state_hash %s\n", run.spec().name.c_str(), run.world().state().t,
-                fulcrum::sim::hex64(run.world().stateHash()).c_str());
+                fulcrum::io::hex64(run.world().stateHash()).c_str());
 
     // 3. The same World driven by an external controller: hold every
     //    actuator's command at its current value (a stand-in for a real one).
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    std::printf("external control: t = %g s, state_hash %s\n", w.state().t, fulcrum::sim::hex64(w.stateHash()).c_str());
+    std::printf("external control: t = %g s, state_hash %s\n", w.state().t, fulcrum::io::hex64(w.stateHash()).c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "embed: error: %s\n", e.what());
     return 1;

@@ -573,4 +573,28 @@ Model ModelBuilder::assemble(const std::vector<Link>& links) const {
   return m;
 }
 
+namespace {
+const char* const kBaseQName[] = {"base position x",   "base position y",   "base position z",  "base quaternion w",
+                                  "base quaternion x", "base quaternion y", "base quaternion z"};
+const char* const kBaseVName[] = {"base angular velocity x", "base angular velocity y", "base angular velocity z",
+                                  "base linear velocity x",  "base linear velocity y",  "base linear velocity z"};
+const char* const kBaseQSignal[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+const char* const kBaseVSignal[] = {"wx", "wy", "wz", "vx", "vy", "vz"};
+}  // namespace
+
+std::string Model::coordinateName(int k, bool velocity) const {
+  if (floating && k >= 0 && k < (velocity ? 6 : 7)) return velocity ? kBaseVName[k] : kBaseQName[k];
+  for (int j = 0; j < njoints; ++j)
+    if ((velocity ? jointV(j) : jointQ(j)) == k) return "joint '" + joint_names[j] + "'";
+  return "index " + std::to_string(k);
+}
+
+std::string Model::coordinateSignal(int k, bool velocity) const {
+  const std::string prefix = velocity ? "v." : "q.";
+  if (floating && k >= 0 && k < (velocity ? 6 : 7)) return prefix + "base." + (velocity ? kBaseVSignal[k] : kBaseQSignal[k]);
+  for (int j = 0; j < njoints; ++j)
+    if ((velocity ? jointV(j) : jointQ(j)) == k) return prefix + joint_names[j];
+  return prefix + std::to_string(k);
+}
+
 }  // namespace fulcrum

@@ -36,13 +36,13 @@ double number(const Ctx& c, const YAML::Node& map, const char* k, const std::str
 
 double positive(const Ctx& c, const YAML::Node& map, const char* k, const std::string& key, double dflt) {
   const double x = number(c, map, k, key, dflt);
-  if (!(x > 0)) c.fail(join(key, k), "expected a number > 0, got " + sim::shortest(x), map[k]);
+  if (!(x > 0)) c.fail(join(key, k), "expected a number > 0, got " + io::shortest(x), map[k]);
   return x;
 }
 
 double nonNegative(const Ctx& c, const YAML::Node& map, const char* k, const std::string& key, double dflt) {
   const double x = number(c, map, k, key, dflt);
-  if (!(x >= 0)) c.fail(join(key, k), "expected a number >= 0, got " + sim::shortest(x), map[k]);
+  if (!(x >= 0)) c.fail(join(key, k), "expected a number >= 0, got " + io::shortest(x), map[k]);
   return x;
 }
 
@@ -101,7 +101,7 @@ double angle(const Ctx& c, const YAML::Node& n, const std::string& key) {
   double x = 0.0;
   if (parseNumber(s, x) != NumberStatus::Ok || !std::isfinite(x))
     c.fail(key, "expected an angle (radians, or '<number> deg'), got '" + n.Scalar() + "'", n);
-  if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + sim::shortest(x) + " (magnitude above 1e9)", n);
+  if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + io::shortest(x) + " (magnitude above 1e9)", n);
   return x * scale;
 }
 
@@ -145,9 +145,9 @@ void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
               {"dt", "control_every", "control_rate_hz", "integrator", "implicit_servo_damping", "duration", "max_velocity",
                "max_position", "gravity"});
     w.dt = positive(c, n, "dt", key, w.dt);
-    if (w.dt > kMaxDt) c.fail("physics.dt", "expected at most 0.01 s, got " + sim::shortest(w.dt), n["dt"]);
+    if (w.dt > kMaxDt) c.fail("physics.dt", "expected at most 0.01 s, got " + io::shortest(w.dt), n["dt"]);
     if (w.dt < kMinDt)
-      c.fail("physics.dt", "expected at least 1e-06 s (1 us), got " + sim::shortest(w.dt), n["dt"]);
+      c.fail("physics.dt", "expected at least 1e-06 s (1 us), got " + io::shortest(w.dt), n["dt"]);
     w.max_velocity = positive(c, n, "max_velocity", key, w.max_velocity);
     w.max_position = positive(c, n, "max_position", key, w.max_position);
     if (n["control_every"] && n["control_rate_hz"])
@@ -162,7 +162,7 @@ void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
       const double k = 1.0 / (hz * w.dt);
       const double kr = std::round(k);
       if (kr < 1 || std::abs(k - kr) > 1e-9 * kr)
-        c.fail("physics.control_rate_hz", "1 / (rate x dt) must be a whole number of physics steps, got " + sim::shortest(k),
+        c.fail("physics.control_rate_hz", "1 / (rate x dt) must be a whole number of physics steps, got " + io::shortest(k),
                n["control_rate_hz"]);
       w.control_every = static_cast<int>(kr);
     }
@@ -172,14 +172,14 @@ void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
     duration = positive(c, n, "duration", key, duration);
     s.gravity = vec3(c, n, "gravity", key, s.gravity);
     if (!(s.gravity.norm() <= kMaxGravity))
-      c.fail("physics.gravity", "expected |g| <= " + sim::shortest(kMaxGravity) + " m/s^2, got |g| = " +
-                                    sim::shortest(s.gravity.norm()),
+      c.fail("physics.gravity", "expected |g| <= " + io::shortest(kMaxGravity) + " m/s^2, got |g| = " +
+                                    io::shortest(s.gravity.norm()),
              n["gravity"]);
   }
   try {
     setDuration(s, duration);
   } catch (const ScenarioError&) {
-    c.fail("physics.duration", "needs more than 1e9 steps of dt = " + sim::shortest(w.dt), n["duration"]);
+    c.fail("physics.duration", "needs more than 1e9 steps of dt = " + io::shortest(w.dt), n["duration"]);
   }
 }
 
@@ -223,7 +223,7 @@ void parseGround(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
     if (!(g.axis.norm() > 1e-9)) c.fail("ground.axis", "expected a non-zero vector", n["axis"]);
     g.pivot = vec3(c, n, "pivot", key, Vec3::Zero());
     g.amplitude_deg = number(c, n, "amplitude_deg", key, 15.0);
-    if (std::abs(g.amplitude_deg) > 60) c.fail("ground.amplitude_deg", "expected at most 60 degrees, got " + sim::shortest(g.amplitude_deg), n["amplitude_deg"]);
+    if (std::abs(g.amplitude_deg) > 60) c.fail("ground.amplitude_deg", "expected at most 60 degrees, got " + io::shortest(g.amplitude_deg), n["amplitude_deg"]);
     g.frequency_hz = nonNegative(c, n, "frequency_hz", key, 1.0);
     g.phase_deg = number(c, n, "phase_deg", key, 0.0);
     if (n["pose"]) g.pose = pose(c, n["pose"], "ground.pose");
@@ -350,7 +350,7 @@ void parseCommands(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
       if (!n[i][r]) c.fail(k + "." + r, "missing", n[i]);
     CommandSpec cmd;
     cmd.t = nonNegative(c, n[i], "t", k, 0.0);
-    if (stepsFor(cmd.t, s.config.dt) < 0) c.fail(k + ".t", "time " + sim::shortest(cmd.t) + " is beyond 1e9 steps", n[i]["t"]);
+    if (stepsFor(cmd.t, s.config.dt) < 0) c.fail(k + ".t", "time " + io::shortest(cmd.t) + " is beyond 1e9 steps", n[i]["t"]);
     cmd.joint = text(c, n[i], "joint", k, "");
     bool known = false;
     for (const ActuatorEntry& a : s.listed_actuators) known = known || a.spec.joint == cmd.joint;
@@ -382,7 +382,7 @@ void parseInitial(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
       Vec4 v;
       for (int i = 0; i < 4; ++i) v[i] = toDouble(c, q[i], qk + "[" + std::to_string(i) + "]");
       const double norm = v.norm();
-      if (!(std::abs(norm - 1.0) <= 1e-6)) c.fail(qk, "norm " + sim::shortest(norm) + " is not 1 (tolerance 1e-6)", q);
+      if (!(std::abs(norm - 1.0) <= 1e-6)) c.fail(qk, "norm " + io::shortest(norm) + " is not 1 (tolerance 1e-6)", q);
       v /= norm;
       base.orientation = Quat(v[0], v[1], v[2], v[3]);
     } else {
@@ -548,12 +548,12 @@ void parseMetrics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   s.metrics = kind == "pendulum" ? MetricsKind::Pendulum : kind == "humanoid" ? MetricsKind::Humanoid : MetricsKind::Auto;
   s.max_lean_deg = nonNegative(c, n, "max_lean_deg", key, s.max_lean_deg);
   if (s.max_lean_deg >= 90.0)
-    c.fail("metrics.max_lean_deg", "expected an angle below 90 deg, got " + sim::shortest(s.max_lean_deg), n["max_lean_deg"]);
+    c.fail("metrics.max_lean_deg", "expected an angle below 90 deg, got " + io::shortest(s.max_lean_deg), n["max_lean_deg"]);
   if (const YAML::Node f = n["fell"]) {
     checkKeys(c, f, "metrics.fell", {"com_height_fraction", "max_airborne_s"});
     s.fell.com_height_fraction = nonNegative(c, f, "com_height_fraction", "metrics.fell", s.fell.com_height_fraction);
     if (s.fell.com_height_fraction >= 1)
-      c.fail("metrics.fell.com_height_fraction", "expected a number below 1, got " + sim::shortest(s.fell.com_height_fraction),
+      c.fail("metrics.fell.com_height_fraction", "expected a number below 1, got " + io::shortest(s.fell.com_height_fraction),
              f["com_height_fraction"]);
     s.fell.max_airborne_s = positive(c, f, "max_airborne_s", "metrics.fell", s.fell.max_airborne_s);
   }
@@ -574,7 +574,7 @@ void setDuration(ScenarioSpec& s, double seconds) {
   const long n = stepsFor(seconds, s.config.dt);
   if (!(seconds > 0) || n < 0)
     throw ScenarioError(s.source + ": duration: expected a number of seconds in (0, 1e9 steps of dt = " +
-                        sim::shortest(s.config.dt) + "], got " + sim::shortest(seconds));
+                        io::shortest(s.config.dt) + "], got " + io::shortest(seconds));
   s.duration = seconds;
   s.steps = std::max(1L, n);
 }

@@ -22,7 +22,7 @@
 
 namespace fulcrum::scenario {
 
-using sim::shortest;
+using io::shortest;
 
 namespace {
 
@@ -68,7 +68,7 @@ bool insideHull(const std::vector<Vec3>& h, const Vec3& p) {
 
 bool wants(const OutputSpec& o, const char* g) { return std::find(o.signals.begin(), o.signals.end(), g) != o.signals.end(); }
 
-// The shortest round-trip text of x (as sim::shortest) appended to `out`,
+// The shortest round-trip text of x (as io::shortest) appended to `out`,
 // without a temporary string: no allocation while `out` has the capacity.
 void appendNumber(std::string& out, double x) {
   if (std::isnan(x)) {
@@ -95,7 +95,7 @@ void csvAppend(std::string& out, double x) {
 }
 
 // A CSV file written row by row as the run goes: "<path>.tmp", renamed to
-// path by commit() (sim::AtomicFile). A run that stops without commit()
+// path by commit() (io::AtomicFile). A run that stops without commit()
 // leaves no file under path. row() is the reusable line buffer; write()
 // sends it without allocating (the buffer and the file's keep their capacity).
 class CsvStream {
@@ -117,7 +117,7 @@ class CsvStream {
   const std::string& path() const { return file_->path(); }
 
  private:
-  std::optional<sim::AtomicFile> file_;
+  std::optional<io::AtomicFile> file_;
   std::string row_;
 };
 
@@ -491,63 +491,81 @@ class Metrics : public RunObserver {
     return m;
   }
 
-  // The accumulators as checkpoint words (sim::Checkpoint::run_state, docs/logs.md):
+  // The accumulators as checkpoint words (io::Checkpoint::run_state, docs/logs.md):
   // a resumed run continues them, so its summary is the uninterrupted run's.
+  // The layout tag, then every accumulator in forEachAccumulator's order.
   std::vector<std::uint64_t> save() const {
-    auto d = [](double x) { return std::bit_cast<std::uint64_t>(x); };
-    auto i = [](long x) { return static_cast<std::uint64_t>(x); };
-    return {kRunStateTag, run_hash, i(ticks), fell ? 1u : 0u, fellCode(), window ? 1u : 0u, inside_all ? 1u : 0u,
-            d(fell_time), d(window_end), d(err2), d(des2), d(zmp_max), d(com_max), d(min_base), d(L2), d(airborne),
-            i(err_n), i(lift_steps), i(window_ticks)};
+    std::vector<std::uint64_t> w{kRunStateTag};
+    forEachAccumulator(*this, [&](const auto& x) { w.push_back(toWord(x)); });
+    return w;
   }
   // Continues from saved words; throws ScenarioError (source: the checkpoint) when they are not save()'s.
   void restore(const std::vector<std::uint64_t>& w, const std::string& source) {
     auto bad = [&](const std::string& why) { throw ScenarioError(source + ": corrupt checkpoint: run state " + why); };
-    if (w.size() != kRunStateWords)
-      bad("of " + std::to_string(w.size()) + " words, not the " + std::to_string(kRunStateWords) + " of this build's metrics");
-    if (w[0] != kRunStateTag) bad("layout " + sim::hex64(w[0]) + ", not this build's " + sim::hex64(kRunStateTag));
-    for (std::size_t k : {3u, 5u, 6u})
-      if (w[k] > 1) bad("flag " + std::to_string(k) + " is not 0 or 1");
-    if (w[4] >= std::size(kFellReasons) || (w[3] == 1) != (w[4] != 0)) bad("has an unknown fall reason");
-    auto d = [](std::uint64_t x) { return std::bit_cast<double>(x); };
-    auto i = [&](std::uint64_t x) {
-      if (x > static_cast<std::uint64_t>(kMaxSteps)) bad("has a count beyond the largest plan");
-      return static_cast<long>(x);
-    };
-    run_hash = w[1];
-    ticks = i(w[2]);
-    fell = w[3] == 1;
-    fell_reason = fell ? kFellReasons[w[4]] : "";
-    window = w[5] == 1;
-    inside_all = w[6] == 1;
-    fell_time = d(w[7]);
-    window_end = d(w[8]);
-    err2 = d(w[9]);
-    des2 = d(w[10]);
-    zmp_max = d(w[11]);
-    com_max = d(w[12]);
-    min_base = d(w[13]);
-    L2 = d(w[14]);
-    airborne = d(w[15]);
-    err_n = i(w[16]);
-    lift_steps = i(w[17]);
-    window_ticks = i(w[18]);
+    const std::size_t words = save().size();
+    if (w.size() != words)
+      bad("of " + std::to_string(w.size()) + " words, not the " + std::to_string(words) + " of this build's metrics");
+    if (w[0] != kRunStateTag) bad("layout " + io::hex64(w[0]) + ", not this build's " + io::hex64(kRunStateTag));
+    std::size_t k = 1;
+    forEachAccumulator(*this, [&](auto& x) {
+      if (!fromWord(w[k], x)) bad("word " + std::to_string(k) + " = " + io::hex64(w[k]) + " is out of range");
+      ++k;
+    });
+    if (fell != !fell_reason.empty()) bad("has a fall without a reason or a reason without a fall");
   }
 
   static constexpr std::uint64_t kRunStateTag = 0x314D5452554E5246ULL;  // "FRNURTM1": the layout of save()
-  std::uint64_t run_hash = sim::kFnvOffset;
+  std::uint64_t run_hash = io::kFnvOffset;
   long ticks = 0;
   bool fell = false, window = true;
   std::string fell_reason;
   double fell_time = -1.0, window_end = -1.0;
 
  private:
-  static constexpr std::size_t kRunStateWords = 19;
   static constexpr const char* kFellReasons[] = {"", "airborne", "com_height", "diverged"};
-  std::uint64_t fellCode() const {
+  // Every accumulator, in the checkpoint's order: the one list save() and restore() walk.
+  template <class Self, class Visit>
+  static void forEachAccumulator(Self& m, Visit&& visit) {
+    visit(m.run_hash);
+    visit(m.ticks);
+    visit(m.fell);
+    visit(m.fell_reason);
+    visit(m.window);
+    visit(m.inside_all);
+    visit(m.fell_time);
+    visit(m.window_end);
+    visit(m.err2);
+    visit(m.des2);
+    visit(m.zmp_max);
+    visit(m.com_max);
+    visit(m.min_base);
+    visit(m.L2);
+    visit(m.airborne);
+    visit(m.err_n);
+    visit(m.lift_steps);
+    visit(m.window_ticks);
+  }
+  // One accumulator as a word, and back (false: the word is not one save() writes).
+  static std::uint64_t toWord(std::uint64_t x) { return x; }
+  static std::uint64_t toWord(long x) { return static_cast<std::uint64_t>(x); }
+  static std::uint64_t toWord(bool x) { return x ? 1u : 0u; }
+  static std::uint64_t toWord(double x) { return std::bit_cast<std::uint64_t>(x); }
+  static std::uint64_t toWord(const std::string& fell_reason) {  // its index in kFellReasons
     for (std::size_t k = 1; k < std::size(kFellReasons); ++k)
       if (fell_reason == kFellReasons[k]) return k;
     return 0;
+  }
+  static bool fromWord(std::uint64_t w, std::uint64_t& x) { return x = w, true; }
+  static bool fromWord(std::uint64_t w, long& x) {  // a count: within the largest plan
+    x = static_cast<long>(w);
+    return w <= static_cast<std::uint64_t>(kMaxSteps);
+  }
+  static bool fromWord(std::uint64_t w, bool& x) { return x = w == 1, w <= 1; }
+  static bool fromWord(std::uint64_t w, double& x) { return x = std::bit_cast<double>(w), true; }
+  static bool fromWord(std::uint64_t w, std::string& fell_reason) {
+    if (w >= std::size(kFellReasons)) return false;
+    fell_reason = kFellReasons[w];
+    return true;
   }
   void fall(const char* why, double t) {
     fell = true;
@@ -574,9 +592,9 @@ class CheckpointAt : public RunObserver {
  private:
   void maybe(const Runner& r) {
     if (written || r.stepCount() != k_) return;
-    sim::Checkpoint ck = r.checkpoint();
+    io::Checkpoint ck = r.checkpoint();
     ck.run_state = metrics_.save();
-    sim::writeCheckpoint(path_, ck);
+    io::writeCheckpoint(path_, ck);
     written = true;
   }
   long k_;
@@ -636,17 +654,17 @@ const std::vector<RunObserver*>& RunOutputs::observers() const { return impl_->o
 // theirs from here.
 using ojson = nlohmann::ordered_json;
 
-std::uint64_t wholeRunHash(const sim::LogReader& log) {
+std::uint64_t wholeRunHash(const io::LogReader& log) {
   std::uint64_t run = log.runHash();
   const ojson h = ojson::parse(log.header(), nullptr, false);
   const ojson none;
   const ojson& start = h.is_object() && h.contains("start_checkpoint") ? h["start_checkpoint"] : none;
   if (!start.is_string() || start.get<std::string>().empty()) return run;
-  sim::Checkpoint ck;
+  io::Checkpoint ck;
   try {
-    ck = sim::decodeCheckpoint(sim::fromHex(start.get<std::string>()), log.path() + ": start_checkpoint");
+    ck = io::decodeCheckpoint(io::fromHex(start.get<std::string>()), log.path() + ": start_checkpoint");
   } catch (const std::invalid_argument& e) {
-    throw sim::LogError(log.path() + ": start_checkpoint: " + e.what());
+    throw io::LogError(log.path() + ": start_checkpoint: " + e.what());
   }
   if (ck.run_state.size() < 2 || ck.run_state[0] != Metrics::kRunStateTag) return run;  // no run state: the log's own
   run = ck.run_state[1];
@@ -699,9 +717,9 @@ struct Start {
 Start resumeFrom(Runner& r, const std::string& resume_path) {
   Start st;
   if (!resume_path.empty()) {
-    const sim::Checkpoint ck = sim::readCheckpoint(resume_path);
+    const io::Checkpoint ck = io::readCheckpoint(resume_path);
     r.restore(ck, resume_path);
-    st.checkpoint = sim::encodeCheckpoint(ck);
+    st.checkpoint = io::encodeCheckpoint(ck);
     st.run_state = ck.run_state;
   }
   st.step = r.stepCount();
@@ -737,8 +755,8 @@ nlohmann::ordered_json summaryJson(const ScenarioSpec& spec, const Runner& r, co
   s["steps"] = w.state().step;
   s["first_step"] = covered_from;
   s["controller_ticks"] = metrics.ticks;
-  s["state_hash"] = sim::hex64(w.stateHash());
-  s["run_hash"] = sim::hex64(metrics.run_hash);
+  s["state_hash"] = io::hex64(w.stateHash());
+  s["run_hash"] = io::hex64(metrics.run_hash);
   s["wall_time_s"] = wall;
   s["error"] = error.empty() ? nullptr : nlohmann::ordered_json(error);
   s["metrics_kind"] = r.metricsKind() == MetricsKind::Pendulum ? "pendulum" : "humanoid";
@@ -796,15 +814,15 @@ RunResult runWithOutputs(const ScenarioSpec& spec, const RunOptions& opt, bool f
   res.last_step = r.stepCount();
   res.duration_s = r.world().state().t;
   res.wall_time_s = wall;
-  res.state_hash = sim::hex64(r.world().stateHash());
-  res.run_hash = sim::hex64(o.metrics.run_hash);
+  res.state_hash = io::hex64(r.world().stateHash());
+  res.run_hash = io::hex64(o.metrics.run_hash);
   res.checkpoint_written = ckpt && ckpt->written;
   if (!files) return res;
   // signals.csv and sticks.csv were written as the run went and renamed into
   // place when it ended (their observers' onFinish).
   res.files.push_back(o.csv.path());
   if (o.sticks.enabled()) res.files.push_back(o.sticks.path());
-  sim::writeFileAtomic(file("summary.json"), res.summary);
+  io::writeFileAtomic(file("summary.json"), res.summary);
   res.files.push_back(file("summary.json"));
   return res;
 }

@@ -129,7 +129,7 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     fail(s, "robot.urdf", msg);
   }
   model.gravity = s.gravity;  // physics.gravity (the URDF has none)
-  model_hash_ = sim::modelFileHash(urdf_, model);
+  model_hash_ = io::modelFileHash(urdf_, model);
   try {
     ground_ = makeGround(s.ground);
   } catch (const std::invalid_argument& e) {
@@ -450,8 +450,8 @@ sim::StepStatus Runner::stepObserved(const std::vector<RunObserver*>& observers)
 
 std::uint64_t Runner::stateHash() const { return step_hash_valid_ ? step_hash_ : world_->stateHash(); }
 
-sim::Checkpoint Runner::checkpoint() const {
-  sim::Checkpoint c;
+io::Checkpoint Runner::checkpoint() const {
+  io::Checkpoint c;
   c.state = world_->save();
   c.model_hash = model_hash_;
   c.scenario_hash = scenarioHash(spec_);
@@ -459,14 +459,14 @@ sim::Checkpoint Runner::checkpoint() const {
   return c;
 }
 
-void Runner::restore(const sim::Checkpoint& ck, const std::string& source) {
+void Runner::restore(const io::Checkpoint& ck, const std::string& source) {
   if (ck.model_hash != model_hash_)
-    throw ScenarioError(source + ": checkpoint taken with model hash " + sim::hex64(ck.model_hash) + ", " +
-                        spec_.model_path + " gives " + sim::hex64(model_hash_));
+    throw ScenarioError(source + ": checkpoint taken with model hash " + io::hex64(ck.model_hash) + ", " +
+                        spec_.model_path + " gives " + io::hex64(model_hash_));
   const std::uint64_t sh = scenarioHash(spec_);
   if (ck.scenario_hash != sh)
-    throw ScenarioError(source + ": checkpoint taken in another scenario (scenario hash " + sim::hex64(ck.scenario_hash) +
-                        ", " + spec_.source + " has " + sim::hex64(sh) + ")");
+    throw ScenarioError(source + ": checkpoint taken in another scenario (scenario hash " + io::hex64(ck.scenario_hash) +
+                        ", " + spec_.source + " has " + io::hex64(sh) + ")");
   if (ck.state.step > spec_.steps)
     throw ScenarioError(source + ": checkpoint at step " + std::to_string(ck.state.step) + ", beyond the scenario's " +
                         std::to_string(spec_.steps) + " steps");
@@ -480,8 +480,8 @@ void Runner::restore(const sim::Checkpoint& ck, const std::string& source) {
 #else
   if (false)
 #endif
-    throw ScenarioError(source + ": corrupt checkpoint: state hash " + sim::hex64(world_->stateHash()) +
-                        " after restore, the checkpoint says " + sim::hex64(ck.state_hash));
+    throw ScenarioError(source + ": corrupt checkpoint: state hash " + io::hex64(world_->stateHash()) +
+                        " after restore, the checkpoint says " + io::hex64(ck.state_hash));
 }
 
 std::string Runner::logHeader(const std::string& start_checkpoint) const {
@@ -497,8 +497,8 @@ std::string Runner::logHeader(const std::string& start_checkpoint) const {
   h["duration"] = spec_.duration;
   h["model_name"] = w.model().name;
   h["model_path"] = spec_.model_path;
-  h["model_hash"] = sim::hex64(model_hash_);
-  h["model_numbers_hash"] = sim::hex64(sim::modelHash(w.model()));
+  h["model_hash"] = io::hex64(model_hash_);
+  h["model_numbers_hash"] = io::hex64(io::modelHash(w.model()));
   h["floating"] = w.model().floating;
   const InertiaPolicy& ip = spec_.inertia_policy;
   h["inertia_policy"] = {{"strict_inertia", ip.strict_inertia},
@@ -511,7 +511,7 @@ std::string Runner::logHeader(const std::string& start_checkpoint) const {
   h["integrator"] = sim::integratorName(w.config().integrator);
   h["planned_steps"] = spec_.steps;
   h["start_step"] = w.state().step;
-  h["start_checkpoint"] = sim::toHex(start_checkpoint);
+  h["start_checkpoint"] = io::toHex(start_checkpoint);
   h["external_bodies"] = ext_names_;
   return h.dump();
 }
@@ -583,9 +583,9 @@ LogObserver::LogObserver(std::string path, std::string start_checkpoint)
 LogObserver::~LogObserver() = default;
 
 void LogObserver::onStart(const Runner& r) {
-  layout_ = sim::LogLayout::forWorld(r.world(), r.externalBodies(), r.externalNames());
+  layout_ = io::LogLayout::forWorld(r.world(), r.externalBodies(), r.externalNames());
   rec_.assign(layout_.recordBytes(), 0);
-  writer_ = std::make_unique<sim::LogWriter>(path_, r.logHeader(start_), layout_, r.modelHash());
+  writer_ = std::make_unique<io::LogWriter>(path_, r.logHeader(start_), layout_, r.modelHash());
 }
 
 void LogObserver::onStep(const Runner& r) {
@@ -597,6 +597,6 @@ void LogObserver::onFinish(const Runner&, const std::string& error) { writer_->f
 
 long LogObserver::records() const { return writer_ ? writer_->records() : 0; }
 std::uint64_t LogObserver::bytesWritten() const { return writer_ ? writer_->bytesWritten() : 0; }
-std::uint64_t LogObserver::runHash() const { return writer_ ? writer_->runHash() : sim::kFnvOffset; }
+std::uint64_t LogObserver::runHash() const { return writer_ ? writer_->runHash() : io::kFnvOffset; }
 
 }  // namespace fulcrum::scenario

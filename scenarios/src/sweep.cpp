@@ -42,7 +42,7 @@ double number(const Ctx& c, const YAML::Node& n, const std::string& key) {
 std::size_t count(const Ctx& c, const YAML::Node& n, const std::string& key, double lo, double hi) {
   const double x = number(c, n, key);
   if (x != std::floor(x) || x < lo || x > hi)
-    c.fail(key, "expected a whole number in " + sim::shortest(lo) + ".." + sim::shortest(hi) + ", got " + n.Scalar(), n);
+    c.fail(key, "expected a whole number in " + io::shortest(lo) + ".." + io::shortest(hi) + ", got " + n.Scalar(), n);
   return static_cast<std::size_t>(x);
 }
 
@@ -59,7 +59,7 @@ std::string yamlText(const YAML::Node& n, bool& scalar) {
 std::string rounded(double x) {
   double r = x;
   parseNumber(formatGeneral(x, 12), r);
-  return sim::shortest(r);
+  return io::shortest(r);
 }
 
 // The seeded draws (docs/sweeps.md, "Random draws"): std::mt19937_64, whose
@@ -86,21 +86,21 @@ void parseRandom(const Ctx& c, const YAML::Node& n, const std::string& key, Swee
     need({"low", "high"});
     const double lo = number(c, n["low"], key + ".low"), hi = number(c, n["high"], key + ".high");
     if (!(hi >= lo)) c.fail(key + ".high", "expected high >= low", n["high"]);
-    for (std::size_t k = 0; k < cnt; ++k) p.values.push_back(sim::shortest(lo + (hi - lo) * uniform01(g)));
+    for (std::size_t k = 0; k < cnt; ++k) p.values.push_back(io::shortest(lo + (hi - lo) * uniform01(g)));
   } else if (kind == "normal") {
     need({"mean", "std"});
     const double mu = number(c, n["mean"], key + ".mean"), sd = number(c, n["std"], key + ".std");
     if (!(sd >= 0)) c.fail(key + ".std", "expected a number >= 0", n["std"]);
     for (std::size_t k = 0; k < cnt; ++k) {
       const double u1 = 1.0 - uniform01(g), u2 = uniform01(g);  // u1 in (0, 1]
-      p.values.push_back(sim::shortest(mu + sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2)));
+      p.values.push_back(io::shortest(mu + sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2)));
     }
   } else if (kind == "integer") {
     need({"low", "high"});
     const double lo = number(c, n["low"], key + ".low"), hi = number(c, n["high"], key + ".high");
     if (lo != std::floor(lo) || hi != std::floor(hi) || !(hi >= lo)) c.fail(key + ".high", "expected whole numbers low <= high", n["high"]);
     for (std::size_t k = 0; k < cnt; ++k)
-      p.values.push_back(sim::shortest(lo + std::floor(uniform01(g) * (hi - lo + 1.0))));
+      p.values.push_back(io::shortest(lo + std::floor(uniform01(g) * (hi - lo + 1.0))));
   } else if (kind == "choice") {
     need({"choices"});
     const YAML::Node ch = n["choices"];
@@ -139,8 +139,8 @@ SweepParameter parseParameter(const Ctx& c, const YAML::Node& n, const std::stri
     checkKeys(c, r, key + ".range", {"start", "stop", "step"});
     const double a = number(c, r["start"], key + ".range.start"), b = number(c, r["stop"], key + ".range.stop"),
                  s = number(c, r["step"], key + ".range.step");
-    if (!(s > 0)) c.fail(key + ".range.step", "expected a number > 0, got " + sim::shortest(s), r["step"]);
-    if (!(b >= a)) c.fail(key + ".range", "empty range (stop " + sim::shortest(b) + " < start " + sim::shortest(a) + ")", r);
+    if (!(s > 0)) c.fail(key + ".range.step", "expected a number > 0, got " + io::shortest(s), r["step"]);
+    if (!(b >= a)) c.fail(key + ".range", "empty range (stop " + io::shortest(b) + " < start " + io::shortest(a) + ")", r);
     const double n_steps = std::floor((b - a) / s + 1e-9);
     if (n_steps >= 1e7) c.fail(key + ".range", "more than 1e7 values", r);
     for (long i = 0; i <= static_cast<long>(n_steps); ++i) p.values.push_back(rounded(a + static_cast<double>(i) * s));
@@ -464,7 +464,7 @@ std::uint64_t sweepInputsHash(const SweepSpec& sp) {
     const std::uint64_t n = s.size();
     return sim::fnv1a(s.data(), s.size(), sim::fnv1a(&n, 8, h));
   };
-  std::uint64_t h = add(add(sim::kFnvOffset, sp.text), sp.base_text);
+  std::uint64_t h = add(add(io::kFnvOffset, sp.text), sp.base_text);
   // The model files: variant 0's, and every variant's when robot.urdf is swept.
   bool model_swept = false;
   for (const SweepParameter& p : sp.params) model_swept = model_swept || p.key == "robot.urdf";

@@ -71,7 +71,7 @@ inline double toDouble(const Ctx& c, const YAML::Node& n, const std::string& key
   const std::string s = n.Scalar();
   double x = 0.0;
   if (parseNumber(s, x) != NumberStatus::Ok || !std::isfinite(x)) c.fail(key, "expected a finite number, got '" + s + "'", n);
-  if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + sim::shortest(x) + " (magnitude above 1e9)", n);
+  if (std::abs(x) > kMaxMagnitude) c.fail(key, "absurd value " + io::shortest(x) + " (magnitude above 1e9)", n);
   return x;
 }
 

@@ -149,9 +149,9 @@ void checkHash(const std::string& path, double duration, const std::string& out_
   CHECK(fulcrum_sim_step_count(s) == n);
   const std::string h = cHash(s);
   std::printf("%s, %ld steps: C %s, summary.json %s, Runner %s\n", spec.name.c_str(), n, h.c_str(),
-              res.state_hash.c_str(), fulcrum::sim::hex64(runner.world().stateHash()).c_str());
+              res.state_hash.c_str(), fulcrum::io::hex64(runner.world().stateHash()).c_str());
   CHECK(h == res.state_hash);
-  CHECK(h == fulcrum::sim::hex64(runner.world().stateHash()));
+  CHECK(h == fulcrum::io::hex64(runner.world().stateHash()));
   fulcrum_sim_free(s);
 }
 

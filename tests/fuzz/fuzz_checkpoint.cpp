@@ -31,10 +31,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   const std::string b(reinterpret_cast<const char*>(bytes), size);
-  sim::Checkpoint ck;
+  io::Checkpoint ck;
   try {
-    ck = sim::decodeCheckpoint(b, "fuzz.ckpt");
-  } catch (const sim::LogError& e) {
+    ck = io::decodeCheckpoint(b, "fuzz.ckpt");
+  } catch (const io::LogError& e) {
     fuzz::checkMessage("decodeCheckpoint", e.what());
     return 0;
   }

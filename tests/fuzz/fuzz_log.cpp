@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   std::vector<unsigned char> b(bytes, bytes + size);
   try {
-    const sim::LogReader log("fuzz.flog", std::move(b));
+    const io::LogReader log("fuzz.flog", std::move(b));
     std::size_t chars = 0;
     for (long i = 0; i < log.numRecords(); ++i)
       for (std::size_t f = 0; f < log.layout().size(); ++f) chars += log.text(i, static_cast<int>(f)).size();
@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
     } catch (const cli::InputError& e) {
       fuzz::checkMessage("replay", e.what());
     }
-  } catch (const sim::LogError& e) {
+  } catch (const io::LogError& e) {
     fuzz::checkMessage("LogReader", e.what());
   }
   return 0;

@@ -39,7 +39,7 @@ void record(const std::string& scenario, const std::string& corpus, const std::s
     long at;
     std::string bytes;
     void onStep(const scenario::Runner& run) override {
-      if (run.stepCount() == at) bytes = sim::encodeCheckpoint(run.checkpoint());
+      if (run.stepCount() == at) bytes = io::encodeCheckpoint(run.checkpoint());
     }
   } ck;
   ck.at = ck_step;
@@ -54,9 +54,9 @@ void recordResumed(const std::string& scenario, const std::string& corpus, const
   scenario::Runner first(load(scenario));
   for (long i = 0; i < from; ++i)
     if (first.step() != sim::StepStatus::Ok) fuzz::finding("the seed run diverged before the checkpoint");
-  const std::string bytes = sim::encodeCheckpoint(first.checkpoint());
+  const std::string bytes = io::encodeCheckpoint(first.checkpoint());
   scenario::Runner r(load(scenario));
-  r.restore(sim::decodeCheckpoint(bytes, name), name);
+  r.restore(io::decodeCheckpoint(bytes, name), name);
   scenario::LogObserver log(corpus + "/log/" + name + ".flog", bytes);
   (void)r.run({&log});
   std::printf("%s (%ld records)\n", log.path().c_str(), log.records());

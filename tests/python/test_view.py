@@ -45,11 +45,22 @@ def test_view_writes_the_page_the_cli_writes(run_dir, cli):
     c, _ = page_data(run_dir / "cli.html")
     # 0.5 s at 60 fps: frames t0 + k/60 for k = 0..30.
     assert py["frames"] == c["frames"] == 31
-    for key in ("frame_t", "frame_record", "link_pose", "ground", "sole_pose", "force", "com", "zmp", "plots", "links", "summary"):
+    for key in ("frame_t", "frame_record", "link_pose", "ground", "sole_pose", "force", "com", "zmp", "plots", "links",
+                "summary", "contact"):
         assert py[key] == c[key], key
-    # The CLI replays the run for the contact points' statuses; Python
-    # estimates them from the logged counts, and says so.
-    assert any("contact point statuses estimated" in str(w.message) for w in caught), [str(w.message) for w in caught]
+    # Both replay the run for the contact points' statuses: no estimate, no warning.
+    assert not any("estimated" in str(w.message) for w in caught), [str(w.message) for w in caught]
+
+
+def test_view_without_replay_estimates_the_statuses(run_dir):
+    out = run_dir / "estimated.html"
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        fulcrum.view(run_dir, out, replay=False)
+    assert any("contact point statuses estimated from the logged counts (no replay of the run was asked for)"
+               in str(w.message) for w in caught), [str(w.message) for w in caught]
+    py, _ = page_data(out)
+    assert py["frames"] == 31
 
 
 def test_view_errors(run_dir, tmp_path):

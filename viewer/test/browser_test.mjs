@@ -3,13 +3,14 @@
 // shared robot, and a page in a chromium without WebGL. Exit 77 (ctest:
 // skipped) only when chromium cannot start, and under CI=true not even then (exit 1).
 //
-//   node browser_test.mjs --fulcrum BIN --work DIR --repo SRC [--shared ROBOTS] [--screenshot FILE.png]
+//   node browser_test.mjs --fulcrum BIN --work DIR --repo SRC [--shared ROBOTS] [--screenshot FILE.png] [--part own|shared|all]
 import fs from 'node:fs';
 import path from 'node:path';
-import { Tally, args, cannotRun, decodePng, logColumns, mustRun, run, sharedRobotScenarios, startBrowser } from './lib.mjs';
+import { Tally, args, cannotRun, decodePng, logColumns, mustRun, run, sharedRobotScenarios, startBrowser, testPart } from './lib.mjs';
 
 const a = args(process.argv);
 const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
+const part = testPart(a, shared);
 const BACKGROUND = [0x2a, 0x2f, 0x36];  // scene.background in scene.js
 
 const { browser, why, profile } = await startBrowser();
@@ -234,24 +235,27 @@ async function checkPage(name, dir, opts) {
 }
 
 try {
-  const kick = makeRun('kick', 'humanoid_kick.yaml', 2.0);
-  await checkPage('humanoid_kick', kick, { links: ['l_foot', 'torso'], midTime: 1.6, docShot: true });
-  const pend = makeRun('pendulum', 'pendulum_moving_floor_1dof.yaml', 2.0);
-  await checkPage('pendulum_moving_floor_1dof', pend, { links: ['upper'] });
   // Every scenario and a fall of each shared robot: the page loads without
   // errors, draws something and keeps the robot in the frame.
   const pages = [];
-  for (const file of fs.readdirSync(path.join(repo, 'scenarios')).filter((x) => x.endsWith('.yaml')).sort()) {
-    const dir = path.join(work, 'all', path.basename(file, '.yaml'));
-    mustRun(fulcrum, ['run', path.join(repo, 'scenarios', file), '--out', dir, '--duration', '0.3', '--quiet', '--view']);
-    pages.push({ name: `scenario ${file}`, file: path.join(dir, 'view.html') });
-  }
-  {
+  let kick = null;
+  if (part !== 'shared') {
+    kick = makeRun('kick', 'humanoid_kick.yaml', 2.0);
+    await checkPage('humanoid_kick', kick, { links: ['l_foot', 'torso'], midTime: 1.6, docShot: true });
+    const pend = makeRun('pendulum', 'pendulum_moving_floor_1dof.yaml', 2.0);
+    await checkPage('pendulum_moving_floor_1dof', pend, { links: ['upper'] });
+    for (const file of fs.readdirSync(path.join(repo, 'scenarios')).filter((x) => x.endsWith('.yaml')).sort()) {
+      const dir = path.join(work, 'all', path.basename(file, '.yaml'));
+      mustRun(fulcrum, ['run', path.join(repo, 'scenarios', file), '--out', dir, '--duration', '0.3', '--quiet', '--view']);
+      pages.push({ name: `scenario ${file}`, file: path.join(dir, 'view.html') });
+    }
     const dir = path.join(work, 'all', 'diverged');
     run(fulcrum, ['run', path.join(repo, 'tests/data/sim/diverge.yaml'), '--out', dir, '--quiet', '--view']);  // exits 1: it diverges
     pages.push({ name: 'a run that diverged', file: path.join(dir, 'view.html') });
   }
-  if (shared && fs.existsSync(shared)) {
+  if (part === 'own') {
+    // the shared robots are viewer.browser_shared_robots
+  } else if (shared && fs.existsSync(shared)) {
     for (const { robot, scenario, why } of sharedRobotScenarios(shared, work)) {
       if (!scenario) { T.skip(`robot ${robot}`, why); continue; }
       const dir = path.join(work, 'robots', robot);
@@ -276,8 +280,10 @@ try {
   }
   // Without WebGL (chromium --disable-webgl --disable-3d-apis): the page says
   // the 3D view is not available, and the plots, the clock and seeking work.
-  const noGl = await startBrowser(['--disable-webgl', '--disable-3d-apis']);
-  if (!noGl.browser) {
+  const noGl = part === 'shared' ? { skipped: true } : await startBrowser(['--disable-webgl', '--disable-3d-apis']);
+  if (noGl.skipped) {
+    // the project's own page: in viewer.browser
+  } else if (!noGl.browser) {
     T.check('no WebGL: chromium starts with --disable-webgl --disable-3d-apis', false, noGl.why);
   } else {
     try {

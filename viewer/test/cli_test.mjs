@@ -3,16 +3,21 @@
 // page size of 10 s of the humanoid, every scenario in scenarios/ and a short
 // fall of each robot in ../shared/robots (skipped, saying so, when absent).
 //
-//   node cli_test.mjs --fulcrum BIN --work DIR --repo SRC --shared ROBOTS
+//   node cli_test.mjs --fulcrum BIN --work DIR --repo SRC --shared ROBOTS [--part own|shared|all]
 import fs from 'node:fs';
 import path from 'node:path';
-import { Tally, args, logColumns, mustRun, run, sharedRobotScenarios } from './lib.mjs';
+import { Tally, args, logColumns, mustRun, run, sharedRobotScenarios, testPart } from './lib.mjs';
 
 const a = args(process.argv);
 const fulcrum = a.fulcrum, work = a.work, repo = a.repo, shared = a.shared;
+const part = testPart(a, shared);
 const T = new Tally();
 fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
+if (part === 'shared') {
+  sharedRobots();
+  T.finish();
+}
 
 function pageData(file) {
   const html = fs.readFileSync(file, 'utf8');
@@ -141,7 +146,7 @@ function statusesAgree(dir, page) {
   const r3 = run(fulcrum, ['view', push]);
   const a3 = statusesAgree(push, path.join(push, 'view.html'));
   T.check('a log this build does not replay: statuses estimated from the counts, with a warning', r3.status === 0 &&
-    /contact point statuses estimated from the logged counts \(this build's replay differs from the log at step \d+\)/.test(r3.stderr) && a3.bad === 0,
+    /contact point statuses estimated from the logged counts \(this build's replay differs from the log at step \d+: q\[/.test(r3.stderr) && a3.bad === 0,
     r3.stderr.trim().split('\n').slice(-1)[0]);
 }
 
@@ -325,9 +330,14 @@ for (const file of fs.readdirSync(path.join(repo, 'scenarios')).filter((x) => x.
 }
 
 // ---- a short fall of each shared robot ---------------------------------------------
-if (!fs.existsSync(shared)) {
-  T.skip('shared robots', `${shared} is absent`);
-} else {
+if (part === 'all') sharedRobots();
+T.finish();
+
+function sharedRobots() {
+  if (!fs.existsSync(shared)) {
+    T.skip('shared robots', `${shared} is absent`);
+    return;
+  }
   for (const { robot, scenario, why } of sharedRobotScenarios(shared, work)) {
     if (!scenario) { T.skip(`robot ${robot}`, why); continue; }
     const dir = path.join(work, 'robots', robot);
@@ -340,4 +350,3 @@ if (!fs.existsSync(shared)) {
       ok ? `${fs.statSync(page).size} bytes, ${d.links.length} links, ${shapes} shapes` : r.stderr.trim().split('\n').slice(-1)[0]);
   }
 }
-T.finish();

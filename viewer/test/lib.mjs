@@ -149,6 +149,19 @@ export function cannotRun(why) {
   process.exit(77);
 }
 
+// The part of a viewer test to run (--part): "own" (the project's scenarios and
+// files), "shared" (the robots of ../shared/robots: its own ctest entry, which
+// reports skipped, exit 77, when that folder is absent), or "all" (both).
+export function testPart(a, shared) {
+  const part = a.part || 'all';
+  if (!['own', 'shared', 'all'].includes(part)) throw new Error(`--part: expected own, shared or all, got '${part}'`);
+  if (part === 'shared' && !(shared && fs.existsSync(shared))) {
+    console.log(`SKIP: ${shared} is absent (the shared robots)`);
+    process.exit(77);
+  }
+  return part;
+}
+
 export function sharedRobotScenarios(shared, work) {
   const out = [];
   for (const robot of fs.readdirSync(shared).filter((x) => fs.statSync(path.join(shared, x)).isDirectory()).sort()) {

@@ -530,8 +530,8 @@ int fulcrum_sim_state_hash(const fulcrum_sim* s, char* out, size_t size) {
       if (size > 0) out[0] = '\0';
       return fail(where, "buffer of " + std::to_string(size) + " bytes, the hash needs " + std::to_string(FULCRUM_HASH_SIZE));
     }
-    static_assert(FULCRUM_HASH_SIZE == fulcrum::sim::kHex64Size);
-    fulcrum::sim::hex64(worldOf(s).stateHash(), out);  // in place: no allocation
+    static_assert(FULCRUM_HASH_SIZE == fulcrum::io::kHex64Size);
+    fulcrum::io::hex64(worldOf(s).stateHash(), out);  // in place: no allocation
     return FULCRUM_OK;
   });
 }

@@ -84,7 +84,7 @@ def run_scenario(path, out_dir, duration=None):
 # ---- sweeps (docs/sweeps.md) -------------------------------------------------
 
 
-def view(run_dir, out_html=None, fps=60.0, signals=None, viewer_dir=None):
+def view(run_dir, out_html=None, fps=60.0, signals=None, viewer_dir=None, replay=True):
     """Writes the replay page of a run as `fulcrum view RUN_DIR --out OUT_HTML` does.
 
     RUN_DIR is a `fulcrum run` output folder (or a .flog); OUT_HTML defaults to
@@ -92,15 +92,18 @@ def view(run_dir, out_html=None, fps=60.0, signals=None, viewer_dir=None):
     comma-separated string) instead of the default plots; `viewer_dir`: the
     folder with the page's src/ and node_modules/ (default $FULCRUM_VIEWER_DIR,
     else the installed share/fulcrum/viewer). Each warning of the CLI is a
-    UserWarning. The contact points' statuses are estimated from the logged
-    counts (the CLI replays the run for them; docs/viewer.md). Returns the path
+    UserWarning. The contact points' statuses come from a replay of the run,
+    as the CLI's (it costs the run's simulation time again); with
+    replay=False, or when the run cannot be replayed here, they are estimated
+    from the logged counts with a warning (docs/viewer.md). Returns the path
     written. A bad folder, log or file raises fulcrum.Error with the CLI's
     message; a bad fps or signal list raises ValueError.
     """
     if signals is not None and not isinstance(signals, str):
         signals = ",".join(signals)
     path, _bytes, _frames, warnings = _view(_os.fspath(run_dir), "" if out_html is None else _os.fspath(out_html),
-                                            float(fps), signals or "", "" if viewer_dir is None else _os.fspath(viewer_dir))
+                                            float(fps), signals or "", "" if viewer_dir is None else _os.fspath(viewer_dir),
+                                            bool(replay))
     for w in warnings:
         _warnings.warn(w, UserWarning, stacklevel=2)
     return path

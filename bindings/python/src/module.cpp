@@ -53,7 +53,7 @@ class Error : public std::runtime_error {
 };
 
 // The CLI's one-line messages.
-using fulcrum::sim::oneLine;
+using fulcrum::io::oneLine;
 
 std::string shapeText(const std::vector<py::ssize_t>& shape) {
   std::string s = "(";
@@ -247,6 +247,7 @@ py::array_t<double> abaBatch(const ModelPtr& mp, const py::object& Qo, const py:
 
 namespace sc = fulcrum::scenario;
 namespace sim = fulcrum::sim;
+namespace io = fulcrum::io;
 
 // The divergence message of a failed step ("" when the step was good).
 std::string stepRunner(sc::Runner& r) {
@@ -587,7 +588,7 @@ PYBIND11_MODULE(_fulcrum, m) {
       .def_property_readonly("dt", locked([](Simulation& s) { return s.world().config().dt; }))
       .def_property_readonly("control_every", locked([](Simulation& s) { return s.world().config().control_every; }))
       .def_property_readonly("name", locked([](Simulation& s) { return s.runner().spec().name; }))
-      .def_property_readonly("state_hash", locked([](Simulation& s) { return sim::hex64(s.world().stateHash()); }))
+      .def_property_readonly("state_hash", locked([](Simulation& s) { return io::hex64(s.world().stateHash()); }))
       .def_property_readonly("model", &Simulation::modelObject,
                              "The world's model (armatures of the actuators included): one object for the "
                              "simulation's life, so fulcrum.Data(s.model) pairs with s.model.")
@@ -703,8 +704,10 @@ PYBIND11_MODULE(_fulcrum, m) {
   // fulcrum.view (docs/viewer.md): the page of a run, as `fulcrum view` writes it.
   m.def(
       "_view",
-      [](const std::string& run, const std::string& out, double fps, const std::string& signals, const std::string& viewer_dir) {
+      [](const std::string& run, const std::string& out, double fps, const std::string& signals, const std::string& viewer_dir,
+         bool replay) {
         fulcrum::view::ViewOptions o;
+        o.replay = replay;
         o.run = run;
         o.out = out;
         o.fps = fps;
@@ -720,5 +723,5 @@ PYBIND11_MODULE(_fulcrum, m) {
         }
         return py::make_tuple(r.path, r.bytes, r.frames, r.warnings);
       },
-      py::arg("run"), py::arg("out"), py::arg("fps"), py::arg("signals"), py::arg("viewer_dir"));
+      py::arg("run"), py::arg("out"), py::arg("fps"), py::arg("signals"), py::arg("viewer_dir"), py::arg("replay"));
 }

@@ -20,7 +20,9 @@ static_assert(std::endian::native == std::endian::little,
               "Fulcrum logs are little-endian and written with memcpy: port the byte order first");
 static_assert(sizeof(double) == 8 && sizeof(long) == 8, "logs need 8-byte doubles and longs");
 
-namespace fulcrum::sim {
+namespace fulcrum::io {
+
+using namespace fulcrum::sim;
 
 namespace {
 
@@ -55,28 +57,6 @@ void store(unsigned char*& p, double x) {
 void storeInt(unsigned char*& p, std::int64_t x) {
   std::memcpy(p, &x, 8);
   p += 8;
-}
-
-// Name of q / v entry k, as World's divergence messages spell it.
-std::string entryLabel(const Model& m, int k, bool velocity, std::string& signal) {
-  if (m.floating && k < (velocity ? 6 : 7)) {
-    static const char* qn[] = {"base position x",   "base position y",   "base position z",  "base quaternion w",
-                               "base quaternion x", "base quaternion y", "base quaternion z"};
-    static const char* vn[] = {"base angular velocity x", "base angular velocity y", "base angular velocity z",
-                               "base linear velocity x",  "base linear velocity y",  "base linear velocity z"};
-    static const char* qs[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
-    static const char* vs[] = {"wx", "wy", "wz", "vx", "vy", "vz"};
-    signal = std::string(velocity ? "v" : "q") + ".base." + (velocity ? vs[k] : qs[k]);
-    return std::string(velocity ? "v[" : "q[") + (velocity ? vn[k] : qn[k]) + "]";
-  }
-  for (int j = 0; j < m.njoints; ++j) {
-    if ((velocity ? m.jointV(j) : m.jointQ(j)) == k) {
-      signal = std::string(velocity ? "v." : "q.") + m.joint_names[j];
-      return std::string(velocity ? "v" : "q") + "[joint '" + m.joint_names[j] + "']";
-    }
-  }
-  signal = std::string(velocity ? "v." : "q.") + std::to_string(k);
-  return signal;
 }
 
 void hashString(std::uint64_t& h, const std::string& s) {
@@ -261,16 +241,9 @@ LogLayout LogLayout::forWorld(const World& w, const std::vector<int>& ext_bodies
   };
   add("step", FieldType::I64);
   add("t");
-  for (int k = 0; k < m.nq; ++k) {
-    std::string s;
-    std::string label = entryLabel(m, k, false, s);
-    add(s, FieldType::F64, label);
-  }
-  for (int k = 0; k < m.nv; ++k) {
-    std::string s;
-    std::string label = entryLabel(m, k, true, s);
-    add(s, FieldType::F64, label);
-  }
+  // Labels as World's divergence messages name the entries: q[joint 'knee'].
+  for (int k = 0; k < m.nq; ++k) add(m.coordinateSignal(k, false), FieldType::F64, "q[" + m.coordinateName(k, false) + "]");
+  for (int k = 0; k < m.nv; ++k) add(m.coordinateSignal(k, true), FieldType::F64, "v[" + m.coordinateName(k, true) + "]");
   add("sensor.t");
   for (int j = 0; j < m.njoints; ++j) add("enc.q." + m.joint_names[j]);
   for (int j = 0; j < m.njoints; ++j) add("enc.v." + m.joint_names[j]);
@@ -949,4 +922,4 @@ std::string fromHex(const std::string& hex) {
   return o;
 }
 
-}  // namespace fulcrum::sim
+}  // namespace fulcrum::io

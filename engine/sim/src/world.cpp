@@ -48,20 +48,6 @@ double gaussian(std::uint64_t& state) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-// Name of configuration / velocity entry k.
-std::string qName(const Model& m, int k, bool velocity) {
-  if (m.floating && k < (velocity ? 6 : 7)) {
-    static const char* qn[] = {"base position x", "base position y", "base position z", "base quaternion w",
-                               "base quaternion x", "base quaternion y", "base quaternion z"};
-    static const char* vn[] = {"base angular velocity x", "base angular velocity y", "base angular velocity z",
-                               "base linear velocity x", "base linear velocity y", "base linear velocity z"};
-    return velocity ? vn[k] : qn[k];
-  }
-  for (int j = 0; j < m.njoints; ++j)
-    if ((velocity ? m.jointV(j) : m.jointQ(j)) == k) return "joint '" + m.joint_names[j] + "'";
-  return "index " + std::to_string(k);
-}
-
 // The rate of the rotation vector phi of R = R0 exp(phi) for the body angular
 // velocity w (w^ = R^T dR/dt): phi' = dexp^-1_{-phi}(w) = w + phi x w / 2 +
 // phi x (phi x w) / 12, to the order RK4 needs (the next term is fourth order in phi).
@@ -184,9 +170,9 @@ std::string World::checkQV(const VecX& q, const VecX& v) const {
   if (q.size() != model_.nq) return size("q", q.size(), model_.nq);
   if (v.size() != model_.nv) return size("v", v.size(), model_.nv);
   for (int k = 0; k < model_.nq; ++k)
-    if (!std::isfinite(q[k])) return "q of " + qName(model_, k, false) + " is not finite";
+    if (!std::isfinite(q[k])) return "q of " + model_.coordinateName(k, false) + " is not finite";
   for (int k = 0; k < model_.nv; ++k)
-    if (!std::isfinite(v[k])) return "v of " + qName(model_, k, true) + " is not finite";
+    if (!std::isfinite(v[k])) return "v of " + model_.coordinateName(k, true) + " is not finite";
   if (model_.floating) {
     const double n = q.segment<4>(3).norm();
     if (std::abs(n - 1.0) > 1e-6) return "base quaternion norm " + num(n) + " is not 1";
@@ -397,15 +383,15 @@ bool World::checkState() {
   };
   for (int k = 0; k < model_.nq; ++k) {
     const double x = q1_[k];
-    if (!std::isfinite(x)) return fail("q of " + qName(model_, k, false) + " = " + num(x));
+    if (!std::isfinite(x)) return fail("q of " + model_.coordinateName(k, false) + " = " + num(x));
     if (std::abs(x) > config_.max_position)
-      return fail("q of " + qName(model_, k, false) + " = " + num(x) + " exceeds " + num(config_.max_position));
+      return fail("q of " + model_.coordinateName(k, false) + " = " + num(x) + " exceeds " + num(config_.max_position));
   }
   for (int k = 0; k < model_.nv; ++k) {
     const double x = v1_[k];
-    if (!std::isfinite(x)) return fail("v of " + qName(model_, k, true) + " = " + num(x));
+    if (!std::isfinite(x)) return fail("v of " + model_.coordinateName(k, true) + " = " + num(x));
     if (std::abs(x) > config_.max_velocity)
-      return fail("v of " + qName(model_, k, true) + " = " + num(x) + " exceeds " + num(config_.max_velocity));
+      return fail("v of " + model_.coordinateName(k, true) + " = " + num(x) + " exceeds " + num(config_.max_velocity));
   }
   return true;
 }

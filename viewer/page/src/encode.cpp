@@ -10,7 +10,7 @@
 
 namespace fulcrum::view {
 
-ViewError::ViewError(Kind kind, const std::string& what) : std::runtime_error(sim::oneLine(what)), kind_(kind) {}
+ViewError::ViewError(Kind kind, const std::string& what) : std::runtime_error(io::oneLine(what)), kind_(kind) {}
 
 namespace detail {
 

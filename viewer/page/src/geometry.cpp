@@ -59,7 +59,7 @@ class MeshTable {
       const Mesh read = readMesh(found, v.mesh_scale);
       meshes_.push_back(encodeMesh(decimate(read, kMeshGridCells), found, read.indices.size() / 3));
     } catch (const std::exception& e) {
-      why = "mesh '" + found + "': " + sim::oneLine(e.what());
+      why = "mesh '" + found + "': " + io::oneLine(e.what());
       return -1;
     }
     return index_.emplace(key, static_cast<int>(meshes_.size()) - 1).first->second;

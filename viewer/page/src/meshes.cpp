@@ -25,7 +25,7 @@ Mesh readMesh(const std::string& path, const Vec3& scale) {
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices |
                 aiProcess_SortByPType | aiProcess_FindInvalidData);
-  if (!scene) throw std::runtime_error(sim::oneLine(importer.GetErrorString()));
+  if (!scene) throw std::runtime_error(io::oneLine(importer.GetErrorString()));
   Mesh m;
   for (unsigned k = 0; k < scene->mNumMeshes; ++k) {
     const aiMesh* am = scene->mMeshes[k];

@@ -86,9 +86,9 @@ struct PlotSpec {
 };
 // --signals (one plot), else torque, ZMP, CoG and angular momentum from
 // signals.csv, else (no signals.csv) F/T torques, ZMPs and the base from the log.
-std::vector<PlotSpec> choosePlots(const std::string& signals, const Table* csv, const sim::LogReader& log,
+std::vector<PlotSpec> choosePlots(const std::string& signals, const Table* csv, const io::LogReader& log,
                                   const std::vector<sim::Sole>& soles);
 // Each plot's samples (Float32, at most kMaxPlotRate per second).
-json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const sim::LogReader& log);
+json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const io::LogReader& log);
 
 }  // namespace fulcrum::view::detail

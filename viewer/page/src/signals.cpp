@@ -1,9 +1,10 @@
 // The plots: signals.csv read, the default plots chosen (or --signals), each
 // decimated to at most kMaxPlotRate samples per second.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <sstream>
+
+#include "fulcrum/engine/numbers.h"
 
 #include "parts.h"
 
@@ -41,10 +42,7 @@ Table readCsv(const std::string& path) {
     for (std::string cell; std::getline(rs, cell, ','); ++c) {
       if (c >= t.names.size()) inputError(path + ": line " + std::to_string(row) + ": more cells than columns");
       double x = 0.0;
-      const char* first = cell.data();
-      if (!cell.empty() && *first == '+') ++first;
-      const auto r = std::from_chars(first, cell.data() + cell.size(), x);
-      if (r.ec != std::errc() || r.ptr != cell.data() + cell.size())
+      if (parseNumber(cell, x) != NumberStatus::Ok)
         inputError(path + ": line " + std::to_string(row) + ": column '" + t.names[c] + "': not a number: '" + cell + "'");
       t.cols[c].push_back(x);
     }
@@ -57,7 +55,7 @@ Table readCsv(const std::string& path) {
 
 namespace {
 
-PlotSpec namedPlot(const std::string& signals, const Table* csv, const sim::LogReader& log) {
+PlotSpec namedPlot(const std::string& signals, const Table* csv, const io::LogReader& log) {
   PlotSpec p{"Signals", {}};
   std::stringstream ss(signals);
   for (std::string item; std::getline(ss, item, ',');) {
@@ -100,7 +98,7 @@ std::vector<PlotSpec> csvPlots(const Table& csv) {
   return plots;
 }
 
-std::vector<PlotSpec> logPlots(const sim::LogReader& log, const std::vector<sim::Sole>& soles) {
+std::vector<PlotSpec> logPlots(const io::LogReader& log, const std::vector<sim::Sole>& soles) {
   PlotSpec torque{"F/T torque (log) [N m]", {}}, zp{"ZMP, world (log) [m]", {}};
   for (const auto& s : soles) {
     torque.series.push_back("ft." + s.spec.name + ".tx");
@@ -115,7 +113,7 @@ std::vector<PlotSpec> logPlots(const sim::LogReader& log, const std::vector<sim:
 
 }  // namespace
 
-std::vector<PlotSpec> choosePlots(const std::string& signals, const Table* csv, const sim::LogReader& log,
+std::vector<PlotSpec> choosePlots(const std::string& signals, const Table* csv, const io::LogReader& log,
                                   const std::vector<sim::Sole>& soles) {
   if (!signals.empty()) return {namedPlot(signals, csv, log)};
   std::vector<PlotSpec> plots = csv ? csvPlots(*csv) : logPlots(log, soles);
@@ -123,8 +121,8 @@ std::vector<PlotSpec> choosePlots(const std::string& signals, const Table* csv, 
   return plots;
 }
 
-json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const sim::LogReader& log) {
-  const sim::LogLayout& layout = log.layout();
+json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const io::LogReader& log) {
+  const io::LogLayout& layout = log.layout();
   const int f_t = layout.index("t");
   const long n = log.numRecords();
   const double t_first = log.f64(0, f_t), t_last = log.f64(n - 1, f_t);
@@ -149,8 +147,8 @@ json plotData(const std::vector<PlotSpec>& plots, const Table* csv, const sim::L
       for (long r = 0; r < n; r += every) {
         t.push_back(static_cast<float>(log.f64(r, f_t)));
         for (std::size_t k = 0; k < idx.size(); ++k) {
-          const sim::LogField& fd = layout.fields()[static_cast<std::size_t>(idx[k])];
-          const double x = fd.type == sim::FieldType::F64 ? log.f64(r, idx[k]) : static_cast<double>(log.bits(r, idx[k]));
+          const io::LogField& fd = layout.fields()[static_cast<std::size_t>(idx[k])];
+          const double x = fd.type == io::FieldType::F64 ? log.f64(r, idx[k]) : static_cast<double>(log.bits(r, idx[k]));
           ys[k].push_back(static_cast<float>(x));
         }
       }

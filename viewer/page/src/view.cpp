@@ -11,6 +11,7 @@
 
 #include "fulcrum/engine/centroidal.h"
 #include "fulcrum/engine/kinematics.h"
+#include "fulcrum/scenario/replay.h"
 #include "parts.h"
 
 namespace fulcrum::view {
@@ -83,7 +84,7 @@ ViewerFiles loadViewerFiles(const std::string& vdir) {
 // ---- the log and its world ----
 
 struct OpenRun {
-  std::unique_ptr<sim::LogReader> log;
+  std::unique_ptr<io::LogReader> log;
   std::unique_ptr<scenario::Runner> runner;
   std::vector<std::string> warnings;  // the model loader's
 };
@@ -91,8 +92,8 @@ struct OpenRun {
 OpenRun openRun(const std::string& log_path) {
   OpenRun r;
   try {
-    r.log = std::make_unique<sim::LogReader>(log_path);
-  } catch (const sim::LogError& e) {
+    r.log = std::make_unique<io::LogReader>(log_path);
+  } catch (const io::LogError& e) {
     inputError(e.what());
   }
   if (r.log->numRecords() < 1) inputError(log_path + ": the log has no records");
@@ -104,16 +105,16 @@ OpenRun openRun(const std::string& log_path) {
   r.warnings = r.runner->modelWarnings();
   const std::string& model_path = r.runner->spec().model_path;
   if (r.runner->modelHash() != r.log->modelHash())
-    inputError(log_path + ": model hash mismatch: the log was recorded with " + sim::hex64(r.log->modelHash()) + ", " + model_path +
-               " now gives " + sim::hex64(r.runner->modelHash()) + " (the poses would not be the run's)");
-  const sim::LogLayout& layout = r.log->layout();
+    inputError(log_path + ": model hash mismatch: the log was recorded with " + io::hex64(r.log->modelHash()) + ", " + model_path +
+               " now gives " + io::hex64(r.runner->modelHash()) + " (the poses would not be the run's)");
+  const io::LogLayout& layout = r.log->layout();
   if (layout.index("t") != 1 || static_cast<int>(layout.size()) < 2 + r.runner->world().model().nq)
     inputError(log_path + ": the record layout does not start with step, t, q");
   return r;
 }
 
 // The record shown at each frame t0 + k/fps (the nearest), and the last one.
-std::vector<long> frameRecords(const sim::LogReader& log, double dt, double fps) {
+std::vector<long> frameRecords(const io::LogReader& log, double dt, double fps) {
   const int f_t = log.layout().index("t");
   const long n = log.numRecords();
   const double t_first = log.f64(0, f_t), t_last = log.f64(n - 1, f_t);
@@ -135,15 +136,48 @@ struct SoleFields {
   int ft, zmp, points, sliding;
 };
 
-std::vector<SoleFields> soleFields(const sim::LogReader& log, const std::vector<sim::Sole>& soles) {
+std::vector<SoleFields> soleFields(const io::LogReader& log, const std::vector<sim::Sole>& soles) {
   std::vector<SoleFields> out;
   for (const sim::Sole& s : soles) {
     const std::string& nm = s.spec.name;
-    const sim::LogLayout& l = log.layout();
+    const io::LogLayout& l = log.layout();
     out.push_back({l.index("ft." + nm + ".tx"), l.index("zmp." + nm + ".wx"), l.index("contact." + nm + ".points"),
                    l.index("contact." + nm + ".sliding")});
     if (out.back().ft < 0 || out.back().zmp < 0 || out.back().points < 0 || out.back().sliding < 0)
       inputError(log.path() + ": no ft/zmp/contact fields for sole '" + nm + "'");
+  }
+  return out;
+}
+
+// Each contact point's status at the frames' records (records.size() x the
+// world's points), by replaying the run (scenario::replayLog: the recorded
+// external wrenches fed back, every record compared with the log's). Empty,
+// with the reason in `why`, when the run cannot be replayed here (this build's
+// steps differ from the log's, say).
+std::vector<std::uint8_t> replayedStatus(scenario::Runner& run, const io::LogReader& log, const std::vector<long>& rec,
+                                         std::string& why) {
+  if (rec.empty()) return {};
+  std::vector<std::uint8_t> out;
+  out.reserve(rec.size() * static_cast<std::size_t>(run.world().contact().numPoints()));
+  std::size_t next = 0;  // the next frame to fill
+  scenario::ReplayResult r;
+  try {
+    r = scenario::replayLog(run, log, [&](long i) {
+      for (; next < rec.size() && rec[next] == i; ++next)
+        for (const sim::ContactPointState& p : run.world().state().contact) out.push_back(static_cast<std::uint8_t>(p.status));
+      return next < rec.size();
+    });
+  } catch (const std::exception& e) {
+    why = "the run cannot be replayed: " + io::oneLine(e.what());
+    return {};
+  }
+  if (r.outcome == scenario::ReplayResult::Outcome::Differs) {
+    why = "this build's replay differs from the log at step " + std::to_string(r.step) + ": " + r.what;
+    return {};
+  }
+  if (next < rec.size()) {
+    why = "the replay ended before the last frame";
+    return {};
   }
   return out;
 }
@@ -175,7 +209,7 @@ struct Frames {
 // Every array of the page at each frame's record: the engine's forward
 // kinematics of the logged q, the ground's pose, the soles, their points'
 // statuses (`replayed`, else estimated), forces, CoG and ZMP.
-Frames computeFrames(const scenario::Runner& runner, const sim::LogReader& log, const std::vector<long>& rec,
+Frames computeFrames(const scenario::Runner& runner, const io::LogReader& log, const std::vector<long>& rec,
                      const std::vector<int>& link_frames, const std::vector<std::uint8_t>& replayed) {
   const sim::World& world = runner.world();
   const Model& model = world.model();
@@ -254,7 +288,7 @@ struct RunOutputsRead {
 // summary.json's run_hash must be the log's, and signals.csv (written with it)
 // must span the log's time. Either failing, both are left out of the page with
 // one warning naming the file and the hashes (or times).
-RunOutputsRead readRunOutputs(const fs::path& folder, const sim::LogReader& log, double dt, std::vector<std::string>& warnings) {
+RunOutputsRead readRunOutputs(const fs::path& folder, const io::LogReader& log, double dt, std::vector<std::string>& warnings) {
   RunOutputsRead r;
   std::error_code ec;
   const fs::path sum_path = folder / "summary.json", csv_path = folder / "signals.csv";
@@ -266,7 +300,7 @@ RunOutputsRead readRunOutputs(const fs::path& folder, const sim::LogReader& log,
       inputError(sum_path.string() + ": not valid JSON: " + e.what());
     }
     // A resumed run's log holds the tail; its summary's run hash covers the whole run.
-    const std::string log_hash = sim::hex64(scenario::wholeRunHash(log));
+    const std::string log_hash = io::hex64(scenario::wholeRunHash(log));
     const json h = r.summary.is_object() ? r.summary.value("run_hash", json(nullptr)) : json(nullptr);
     const std::string sum_hash = h.is_string() ? h.get<std::string>() : "(none)";
     if (sum_hash != log_hash) {
@@ -327,7 +361,7 @@ std::string fillTemplate(ViewerFiles files, const std::string& title, const json
 
 void writePage(const std::string& path, const std::string& page) {
   try {
-    sim::writeFileAtomic(path, page);
+    io::writeFileAtomic(path, page);
   } catch (const std::exception& e) {
     inputError(path + ": cannot write output file: " + e.what());
   }
@@ -359,7 +393,7 @@ ViewResult writeView(const ViewOptions& opt) {
   ViewerFiles files = loadViewerFiles(opt.viewer_dir.empty() ? defaultViewerDir() : opt.viewer_dir);
   const std::string log_str = paths.log.string();
   OpenRun run = openRun(log_str);
-  const sim::LogReader& log = *run.log;
+  const io::LogReader& log = *run.log;
   scenario::Runner& runner = *run.runner;
   const Model& model = runner.world().model();
   const std::string model_path = runner.spec().model_path;
@@ -373,11 +407,11 @@ ViewResult writeView(const ViewOptions& opt) {
   const double dt = runner.world().config().dt;
   const std::vector<long> rec = frameRecords(log, dt, opt.fps);
   res.frames = static_cast<long>(rec.size());
-  // The points' statuses: the caller's (a replay of the run), else estimated
-  // from the logged counts, with a warning.
+  // The points' statuses: from a replay of the run, else estimated from the
+  // logged counts, with a warning.
   std::string why = "no replay of the run was asked for";
   std::vector<std::uint8_t> status;
-  if (opt.contact_status) status = opt.contact_status(runner, log, rec, why);
+  if (opt.replay) status = replayedStatus(runner, log, rec, why);
   const std::size_t npoints = static_cast<std::size_t>(runner.world().contact().numPoints());
   if (!status.empty() && status.size() != rec.size() * npoints) {
     why = "the replay gave " + std::to_string(status.size()) + " statuses for " + std::to_string(rec.size() * npoints);

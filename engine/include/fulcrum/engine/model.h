@@ -165,6 +165,13 @@ struct Model {
   int jointQ(int j) const { return q_idx[joint_body[j]]; }
   int jointV(int j) const { return v_idx[joint_body[j]]; }
 
+  // The name of configuration entry k (velocity = false) or velocity entry k,
+  // as messages spell it: "base position x", "base quaternion w",
+  // "base angular velocity x", "joint 'knee'"; "index k" past the joints.
+  std::string coordinateName(int k, bool velocity) const;
+  // Its log signal name (docs/logs.md): "q.base.x", "q.base.qw", "v.base.wx", "q.knee", "v.7".
+  std::string coordinateSignal(int k, bool velocity) const;
+
   // Neutral configuration: zero joints, identity base orientation.
   VecX neutral() const;
 

@@ -256,7 +256,7 @@ class Runner {
   const std::string& urdfBytes() const { return urdf_; }
   // What the URDF loader warned about under the scenario's inertia policy.
   const std::vector<std::string>& modelWarnings() const { return model_warnings_; }
-  std::uint64_t modelHash() const { return model_hash_; }  // sim::modelFileHash(URDF bytes, model)
+  std::uint64_t modelHash() const { return model_hash_; }  // io::modelFileHash(URDF bytes, model)
   // Bodies the pushes act on (one external wrench each per step) and their links.
   const std::vector<int>& externalBodies() const { return ext_bodies_; }
   const std::vector<std::string>& externalNames() const { return ext_names_; }
@@ -301,8 +301,8 @@ class Runner {
   // Checkpoints of this run, and restoring one (checked: same model hash,
   // same scenario hash, step within the plan, state hash after restore).
   // restore() throws ScenarioError starting with `source`.
-  sim::Checkpoint checkpoint() const;
-  void restore(const sim::Checkpoint& ck, const std::string& source);
+  io::Checkpoint checkpoint() const;
+  void restore(const io::Checkpoint& ck, const std::string& source);
 
   // The log header for this run, as JSON text (docs/logs.md): the YAML text
   // and what replay needs. `start_checkpoint`: the checkpoint bytes the run
@@ -338,9 +338,9 @@ class Runner {
 };
 
 // Rebuilds the runner of a run from its log header (JSON text, for `fulcrum
-// replay`). `source` names the log in errors. A log of a JSON scenario (Fulcrum
-// 0.1's `fulcrum simulate`) or of an unknown format is refused with a one-line
-// ScenarioError naming its format version.
+// replay`). `source` names the log in errors. A log of a JSON scenario (log
+// format 1, engine 0.1) or of an unknown format is refused with a one-line
+// ScenarioError naming its format version. scenario/replay.h replays the log on it.
 std::unique_ptr<Runner> makeReplayRunner(const std::string& header_json, const std::string& source);
 
 // Writes the run's log (docs/logs.md) as an observer.
@@ -349,7 +349,7 @@ class LogObserver : public RunObserver {
   // start_checkpoint: the bytes of the checkpoint the run resumed from ("" for none).
   explicit LogObserver(std::string path, std::string start_checkpoint = "");
   ~LogObserver() override;
-  void onStart(const Runner& r) override;   // throws sim::LogError
+  void onStart(const Runner& r) override;   // throws io::LogError
   void onStep(const Runner& r) override;
   void onFinish(const Runner& r, const std::string& error) override;
   const std::string& path() const { return path_; }
@@ -359,9 +359,9 @@ class LogObserver : public RunObserver {
 
  private:
   std::string path_, start_;
-  sim::LogLayout layout_;
+  io::LogLayout layout_;
   std::vector<unsigned char> rec_;
-  std::unique_ptr<sim::LogWriter> writer_;
+  std::unique_ptr<io::LogWriter> writer_;
 };
 
 // ---- running with outputs ---------------------------------------------------
@@ -386,7 +386,7 @@ struct RunResult {
   double fell_time_s = 0.0;
   long first_step = 1, last_step = 0;  // the steps run (first_step > last_step: none)
   double duration_s = 0.0, wall_time_s = 0.0;
-  std::string state_hash, run_hash;  // "0x..." (sim::hex64)
+  std::string state_hash, run_hash;  // "0x..." (io::hex64)
   long log_records = 0;
   std::uint64_t log_bytes = 0;
   bool checkpoint_written = false;
@@ -422,9 +422,9 @@ class RunOutputs {
 // The run hash summary.json reports for the run a log records: the log's own
 // run hash (the chain of its records' state hashes) for a run from its start;
 // for a resumed run, whose log holds only the tail, the same chain continued
-// from the run hash its start checkpoint carries. Throws sim::LogError when the
+// from the run hash its start checkpoint carries. Throws io::LogError when the
 // header's start checkpoint does not decode.
-std::uint64_t wholeRunHash(const sim::LogReader& log);
+std::uint64_t wholeRunHash(const io::LogReader& log);
 
 // The keys of summary.json (docs/scenarios.md) in their order, the headline
 // metrics of a kind (repeated at the top level after "view"), and the keys of
@@ -437,7 +437,7 @@ const std::vector<std::string>& summaryNestedKeys();
 
 // Runs the scenario and writes DIR/run.flog, signals.csv, sticks.csv and
 // summary.json (each atomically), and the checkpoint if asked. Throws
-// ScenarioError / sim::LogError.
+// ScenarioError / io::LogError.
 RunResult runScenario(const ScenarioSpec& spec, const RunOptions& opt);
 // The same run without the output folder: no signals.csv, sticks.csv or
 // summary.json (RunResult::summary has the summary's text, wall time

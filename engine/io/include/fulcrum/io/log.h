@@ -19,7 +19,7 @@
 #include "fulcrum/engine/model.h"
 #include "fulcrum/sim/world.h"
 
-namespace fulcrum::sim {
+namespace fulcrum::io {
 
 // A log or checkpoint that cannot be written or read. what() is one line that
 // starts with the file path ("run.flog: truncated at record 12 of 400").
@@ -96,7 +96,7 @@ class LogLayout {
   LogLayout() = default;
   // The record layout for a world. ext_bodies are the bodies that may receive
   // an external wrench (one 6-vector each per record); ext_names their links.
-  static LogLayout forWorld(const World& world, const std::vector<int>& ext_bodies,
+  static LogLayout forWorld(const sim::World& world, const std::vector<int>& ext_bodies,
                             const std::vector<std::string>& ext_names);
   // From a header's "fields" array (JSON text); throws std::invalid_argument
   // when malformed.
@@ -122,14 +122,14 @@ class LogLayout {
   int externalField(std::size_t e) const;
   // The number of fields a world's record has (the one count: forWorld makes
   // it, fill checks it).
-  static std::size_t fieldCount(const World& world, std::size_t ext_bodies);
+  static std::size_t fieldCount(const sim::World& world, std::size_t ext_bodies);
 
   // Writes the record of the world's current state (after a step). ext holds
   // the wrench applied during that step to each ext body (world axes, about
   // the body's origin). `out` has recordBytes() bytes. Does not allocate.
-  void fill(const World& world, const std::vector<Force>& ext, unsigned char* out) const;
+  void fill(const sim::World& world, const std::vector<Force>& ext, unsigned char* out) const;
   // The same with the world's stateHash() already computed by the caller.
-  void fill(const World& world, const std::vector<Force>& ext, unsigned char* out, std::uint64_t state_hash) const;
+  void fill(const sim::World& world, const std::vector<Force>& ext, unsigned char* out, std::uint64_t state_hash) const;
 
  private:
   std::vector<LogField> fields_;
@@ -234,7 +234,7 @@ class LogReader {
 // ---- checkpoints -----------------------------------------------------------
 
 struct Checkpoint {
-  SimState state;
+  sim::SimState state;
   std::uint64_t model_hash = 0;     // modelFileHash of the model it was taken with
   std::uint64_t scenario_hash = 0;  // scenarioHash of the scenario it was taken in
   std::uint64_t state_hash = 0;     // World::stateHash() when it was taken
@@ -262,4 +262,4 @@ std::string shortest(double x);
 // collapse, trailing spaces go (what the CLI prints and the bindings raise).
 std::string oneLine(std::string s);
 
-}  // namespace fulcrum::sim
+}  // namespace fulcrum::io

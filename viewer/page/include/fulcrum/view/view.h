@@ -29,22 +29,16 @@ class ViewError : public std::runtime_error {
   Kind kind_;
 };
 
-// Each contact point's status (sim::ContactStatus as a byte) at the given log
-// records, frame after frame (records.size() x the world's contact points), for
-// a runner rebuilt from the log's header. Returns empty with the reason in
-// `why` when it cannot tell; the page then estimates the statuses from the
-// logged counts and says so in a warning. `fulcrum view` supplies one that
-// replays the run.
-using ContactStatusFn = std::function<std::vector<std::uint8_t>(
-    scenario::Runner& runner, const sim::LogReader& log, const std::vector<long>& records, std::string& why)>;
-
 struct ViewOptions {
   std::string run;         // a `fulcrum run` output folder, or a .flog
   std::string out;         // default: <folder of the log>/view.html
   double fps = 60.0;       // in (0, 1000]
   std::string signals;     // comma-separated signal names ("" : the default plots)
   std::string viewer_dir;  // default: defaultViewerDir()
-  ContactStatusFn contact_status;  // empty: estimated from the logged counts
+  // The contact points' statuses: from a replay of the run (scenario::replayLog;
+  // it costs the run's simulation time again), else, or when the run cannot be
+  // replayed here, estimated from the logged counts with a warning.
+  bool replay = true;
 };
 
 struct ViewResult {
