@@ -111,8 +111,10 @@ SweepCommand::SweepCommand(CLI::App& app) {
 
 int SweepCommand::run() const {
   try {
-    const scenario::SweepSpec sp = scenario::loadSweep(sweep_);
+    scenario::SweepSpec sp = scenario::loadSweep(sweep_);
     scenario::checkVariantCount(sp, yes_);
+    // The model files read once: the rows come from the bytes results.inputs hashes.
+    sp.files = std::make_shared<const scenario::InputFiles>(scenario::sweepInputFiles(sp));
     std::error_code ec;
     fs::create_directories(out_, ec);
     if (ec || !fs::is_directory(out_, ec))
@@ -128,7 +130,7 @@ int SweepCommand::run() const {
     // What every row depends on (the sweep text, the base scenario, the model
     // bytes), beside the results: --resume refuses rows of other inputs.
     const std::string inputs_path = (fs::path(out_) / "results.inputs").string();
-    const std::string inputs = "fulcrum sweep inputs " + sim::hex64(scenario::sweepInputsHash(sp)) + "\n";
+    const std::string inputs = scenario::sweepInputsRecord(sp);
     auto checkInputs = [&](const std::string& results) {
       std::ifstream in(inputs_path, std::ios::binary);
       const std::string have((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

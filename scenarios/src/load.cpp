@@ -624,6 +624,59 @@ ScenarioSpec parseScenarioText(const std::string& text, const std::string& sourc
   return s;
 }
 
+const std::string* InputFiles::find(const std::string& path) const {
+  const auto it = std::lower_bound(files.begin(), files.end(), path,
+                                   [](const std::pair<std::string, std::string>& f, const std::string& p) { return f.first < p; });
+  return it != files.end() && it->first == path ? &it->second : nullptr;
+}
+
+void InputFiles::put(const std::string& path, std::string bytes) {
+  const auto it = std::lower_bound(files.begin(), files.end(), path,
+                                   [](const std::pair<std::string, std::string>& f, const std::string& p) { return f.first < p; });
+  if (it != files.end() && it->first == path) {
+    it->second = std::move(bytes);
+  } else {
+    files.emplace(it, path, std::move(bytes));
+  }
+}
+
+bool readInputFile(const InputFiles* files, const std::string& path, const std::string& what, std::string& bytes,
+                   std::string& error) {
+  namespace fs = std::filesystem;
+  if (files) {
+    if (const std::string* b = files->find(path)) {
+      bytes = *b;
+      return true;
+    }
+    if (files->sealed) {
+      error = "cannot open " + what + ": not among the in-memory input files";
+      return false;
+    }
+  }
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) {
+    error = "cannot open " + what + ": no such file";
+    return false;
+  }
+  if (!fs::is_regular_file(st)) {
+    error = "cannot read " + what + ": not a regular file";
+    return false;
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "cannot read " + what + ": " + std::strerror(errno);
+    return false;
+  }
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    error = "cannot read " + what + ": read error";
+    return false;
+  }
+  return true;
+}
+
 ScenarioSpec loadScenario(const std::string& path) {
   namespace fs = std::filesystem;
   const std::string source = fs::path(path).filename().string();

@@ -102,20 +102,11 @@ std::string unknownJoint(const std::string& name, const Model& m) {
 }  // namespace
 
 Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
-  namespace fs = std::filesystem;
   const ScenarioSpec& s = spec_;
-  // The URDF: read once, hashed and parsed from the same bytes.
+  // The URDF: read once (from the in-memory inputs first), hashed and parsed from the same bytes.
   {
-    const std::string& p = s.model_path;
-    std::error_code ec;
-    const fs::file_status st = fs::status(p, ec);
-    if (ec || !fs::exists(st)) fail(s, "robot.urdf", p + ": cannot open URDF file: no such file");
-    if (!fs::is_regular_file(st)) fail(s, "robot.urdf", p + ": cannot read URDF file: not a regular file");
-    errno = 0;
-    std::ifstream in(p, std::ios::binary);
-    if (!in) fail(s, "robot.urdf", p + ": cannot read URDF file: " + std::strerror(errno));
-    urdf_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) fail(s, "robot.urdf", p + ": cannot read URDF file: read error");
+    std::string error;
+    if (!readInputFile(s.files.get(), s.model_path, "URDF file", urdf_, error)) fail(s, "robot.urdf", s.model_path + ": " + error);
   }
   Model model;
   try {

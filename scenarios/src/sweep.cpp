@@ -252,7 +252,9 @@ ScenarioSpec buildVariant(const SweepSpec& sp, const std::vector<std::size_t>& c
   YAML::Emitter e;
   e << root;
   try {
-    return parseScenarioText(std::string(e.c_str()) + "\n", source, sp.base_dir);
+    ScenarioSpec s = parseScenarioText(std::string(e.c_str()) + "\n", source, sp.base_dir);
+    s.files = sp.files;
+    return s;
   } catch (const ScenarioError& err) {
     throw ScenarioError(withoutLine(err.what()));
   }
@@ -303,16 +305,11 @@ std::string csvField(const std::string& s) {
   return q + "\"";
 }
 
-}  // namespace
-
 // ---- the sweep file ------------------------------------------------------------
 
-SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir, bool check_values) {
-  namespace fs = std::filesystem;
-  const Ctx c{source};
-  SweepSpec sp;
-  sp.source = source;
-  sp.text = text;
+// The steps of parseSweepText, in the order their errors take precedence.
+
+YAML::Node sweepDocument(const Ctx& c, const std::string& text) {
   YAML::Node doc;
   try {
     doc = YAML::Load(text);
@@ -320,114 +317,135 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
     c.fail("", "invalid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
   }
   if (!doc || doc.IsNull()) c.fail("", "sweep file is empty (expected a YAML mapping)");
-  try {
-    checkKeys(c, doc, "", {"name", "description", "base", "set", "combine", "parameters", "metrics", "max_variants"});
-    // The base scenario: a path (relative to the sweep file) or inline.
-    const YAML::Node b = doc["base"];
-    if (!b) c.fail("base", "missing (a scenario file, relative to the sweep file, or an inline scenario)");
-    if (b.IsScalar()) {
-      fs::path p = b.Scalar();
-      if (p.is_relative()) p = fs::path(base_dir) / p;
-      std::ifstream in(p, std::ios::binary);
-      if (!in || !fs::is_regular_file(p)) c.fail("base", "cannot read the scenario '" + p.string() + "'", b);
-      sp.base_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-      sp.base_source = p.filename().string();
-      sp.base_dir = p.parent_path().string();
-      sp.base_name = p.stem().string();
-    } else if (b.IsMap()) {
-      YAML::Emitter e;
-      e << b;
-      sp.base_text = std::string(e.c_str()) + "\n";
-      sp.base_source = source + " (base)";
-      sp.base_dir = base_dir;
-      sp.base_name = fs::path(source).stem().string();
-    } else {
-      c.fail("base", "expected a scenario file name or an inline scenario, got " + kindName(b), b);
-    }
-    if (const YAML::Node n = doc["name"]) {
-      if (!n.IsScalar() || n.Scalar().empty() || n.Scalar().find('/') != std::string::npos)
-        c.fail("name", "expected a non-empty name without '/'", n);
-    }
-    if (const YAML::Node s = doc["set"]) {
-      if (!s.IsMap()) c.fail("set", "expected a mapping of key paths to values, got " + kindName(s), s);
-      for (const auto& kv : s) {
-        bool scalar = true;
-        const std::string v = yamlText(kv.second, scalar);
-        sp.set.emplace_back(kv.first.Scalar(), scalar ? YAML::Dump(YAML::Node(v)) : v);
-      }
-    }
-    // The parameters: each one axis, or a zip group; combine: zip makes one axis of all.
-    const std::string combine = doc["combine"] ? (doc["combine"].IsScalar() ? doc["combine"].Scalar() : "?") : "product";
-    if (combine != "product" && combine != "zip")
-      c.fail("combine", "expected 'product' or 'zip', got " + kindName(doc["combine"]), doc["combine"]);
-    const YAML::Node ps = doc["parameters"];
-    if (!ps || !ps.IsSequence() || ps.size() == 0)
-      c.fail("parameters", "expected a non-empty list of {key, values | range | random}", ps ? ps : doc);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      const std::string k = "parameters[" + std::to_string(i) + "]";
-      SweepAxis axis;
-      if (ps[i].IsMap() && ps[i]["zip"]) {
-        checkKeys(c, ps[i], k, {"zip"});
-        const YAML::Node z = ps[i]["zip"];
-        if (!z.IsSequence() || z.size() == 0) c.fail(k + ".zip", "expected a non-empty list of parameters", z);
-        for (std::size_t j = 0; j < z.size(); ++j) {
-          axis.params.push_back(sp.params.size());
-          sp.params.push_back(parseParameter(c, z[j], k + ".zip[" + std::to_string(j) + "]"));
-        }
-      } else {
-        axis.params.push_back(sp.params.size());
-        sp.params.push_back(parseParameter(c, ps[i], k));
-      }
-      sp.axes.push_back(axis);
-    }
-    for (const SweepParameter& p : sp.params) splitKeyPath(p.key, source);  // a bad path is an error of the file
-    for (const auto& kv : sp.set) splitKeyPath(kv.first, source);
-    for (std::size_t a = 0; a < sp.params.size(); ++a)
-      for (std::size_t b2 = a + 1; b2 < sp.params.size(); ++b2)
-        if (sp.params[a].key == sp.params[b2].key) c.fail(sp.params[b2].key, "swept twice", ps);
-    if (combine == "zip") {
-      SweepAxis all;
-      for (const SweepAxis& a : sp.axes) all.params.insert(all.params.end(), a.params.begin(), a.params.end());
-      sp.axes = {all};
-    }
-    sp.count = 1;
-    for (SweepAxis& a : sp.axes) {
-      a.size = sp.params[a.params[0]].values.size();
-      for (std::size_t p : a.params)
-        if (sp.params[p].values.size() != a.size)
-          c.fail(sp.params[p].key, "zipped with " + sp.params[a.params[0]].key + ": " +
-                                      std::to_string(sp.params[p].values.size()) + " values, expected " + std::to_string(a.size));
-      if (sp.count > kMaxCount / a.size) c.fail("parameters", "more than 1e9 variants");
-      sp.count *= a.size;
-    }
-    // The metrics: summary.json keys.
-    const YAML::Node m = doc["metrics"];
-    if (!m || !m.IsSequence() || m.size() == 0)
-      c.fail("metrics", "expected a non-empty list of summary.json keys (e.g. [fell, foot_lift_time_s])", m ? m : doc);
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const std::string k = "metrics[" + std::to_string(i) + "]";
-      if (!m[i].IsScalar()) c.fail(k, "expected a summary.json key, got " + kindName(m[i]), m[i]);
-      const std::string name = m[i].Scalar();
-      if (name == "state_hash" || name == "error" || name == "wall_time_s")
-        c.fail(k, "'" + name + "' is always a column of results.csv", m[i]);
-      if (!knownMetric(name)) {
-        std::string list;
-        for (const std::string& x : collectableKeys())
-          if (x != "state_hash" && x != "error" && x != "wall_time_s") list += (list.empty() ? "" : ", ") + x;
-        c.fail(k, "unknown metric '" + name + "' (expected one of: " + list + ")", m[i]);
-      }
-      for (const std::string& prev : sp.metrics)
-        if (prev == name) c.fail(k, "metric '" + name + "' given twice", m[i]);
-      sp.metrics.push_back(name);
-    }
-    if (const YAML::Node mv = doc["max_variants"]) sp.max_variants = count(c, mv, "max_variants", 1, 1e9);
-  } catch (const YAML::Exception& e) {
-    c.fail("", "invalid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  return doc;
+}
+
+// base: a scenario file (relative to the sweep file; read from sp.files
+// first) or an inline scenario.
+void parseBase(const Ctx& c, const YAML::Node& b, const std::string& base_dir, SweepSpec& sp) {
+  namespace fs = std::filesystem;
+  if (!b) c.fail("base", "missing (a scenario file, relative to the sweep file, or an inline scenario)");
+  if (b.IsScalar()) {
+    fs::path p = b.Scalar();
+    if (p.is_relative()) p = fs::path(base_dir) / p;
+    std::string error;
+    if (!readInputFile(sp.files.get(), p.string(), "scenario", sp.base_text, error))
+      c.fail("base", "cannot read the scenario '" + p.string() + "'", b);
+    sp.base_path = p.string();
+    sp.base_source = p.filename().string();
+    sp.base_dir = p.parent_path().string();
+    sp.base_name = p.stem().string();
+  } else if (b.IsMap()) {
+    YAML::Emitter e;
+    e << b;
+    sp.base_text = std::string(e.c_str()) + "\n";
+    sp.base_source = sp.source + " (base)";
+    sp.base_dir = base_dir;
+    sp.base_name = fs::path(sp.source).stem().string();
+  } else {
+    c.fail("base", "expected a scenario file name or an inline scenario, got " + kindName(b), b);
   }
-  // Every value of every parameter through the scenario loader (the others at
-  // their first values): an unknown key or a bad value is an error of the file.
+}
+
+void checkName(const Ctx& c, const YAML::Node& n) {
+  if (n && (!n.IsScalar() || n.Scalar().empty() || n.Scalar().find('/') != std::string::npos))
+    c.fail("name", "expected a non-empty name without '/'", n);
+}
+
+// set: fixed (key path, value) pairs for every variant.
+void parseSet(const Ctx& c, const YAML::Node& s, SweepSpec& sp) {
+  if (!s) return;
+  if (!s.IsMap()) c.fail("set", "expected a mapping of key paths to values, got " + kindName(s), s);
+  for (const auto& kv : s) {
+    bool scalar = true;
+    const std::string v = yamlText(kv.second, scalar);
+    sp.set.emplace_back(kv.first.Scalar(), scalar ? YAML::Dump(YAML::Node(v)) : v);
+  }
+}
+
+// combine: product (the default) or zip.
+std::string parseCombine(const Ctx& c, const YAML::Node& n) {
+  const std::string combine = n ? (n.IsScalar() ? n.Scalar() : "?") : "product";
+  if (combine != "product" && combine != "zip") c.fail("combine", "expected 'product' or 'zip', got " + kindName(n), n);
+  return combine;
+}
+
+// parameters: each one axis, or a zip group of parameters that vary together;
+// the key paths well formed, none swept twice.
+void parseParameters(const Ctx& c, const YAML::Node& ps, const YAML::Node& doc, SweepSpec& sp) {
+  if (!ps || !ps.IsSequence() || ps.size() == 0)
+    c.fail("parameters", "expected a non-empty list of {key, values | range | random}", ps ? ps : doc);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const std::string k = "parameters[" + std::to_string(i) + "]";
+    SweepAxis axis;
+    if (ps[i].IsMap() && ps[i]["zip"]) {
+      checkKeys(c, ps[i], k, {"zip"});
+      const YAML::Node z = ps[i]["zip"];
+      if (!z.IsSequence() || z.size() == 0) c.fail(k + ".zip", "expected a non-empty list of parameters", z);
+      for (std::size_t j = 0; j < z.size(); ++j) {
+        axis.params.push_back(sp.params.size());
+        sp.params.push_back(parseParameter(c, z[j], k + ".zip[" + std::to_string(j) + "]"));
+      }
+    } else {
+      axis.params.push_back(sp.params.size());
+      sp.params.push_back(parseParameter(c, ps[i], k));
+    }
+    sp.axes.push_back(axis);
+  }
+  for (const SweepParameter& p : sp.params) splitKeyPath(p.key, sp.source);  // a bad path is an error of the file
+  for (const auto& kv : sp.set) splitKeyPath(kv.first, sp.source);
+  for (std::size_t a = 0; a < sp.params.size(); ++a)
+    for (std::size_t b = a + 1; b < sp.params.size(); ++b)
+      if (sp.params[a].key == sp.params[b].key) c.fail(sp.params[b].key, "swept twice", ps);
+}
+
+// The axes (combine: zip makes one axis of all), their sizes and the variant count.
+void combineAxes(const Ctx& c, const std::string& combine, SweepSpec& sp) {
+  if (combine == "zip") {
+    SweepAxis all;
+    for (const SweepAxis& a : sp.axes) all.params.insert(all.params.end(), a.params.begin(), a.params.end());
+    sp.axes = {all};
+  }
+  sp.count = 1;
+  for (SweepAxis& a : sp.axes) {
+    a.size = sp.params[a.params[0]].values.size();
+    for (std::size_t p : a.params)
+      if (sp.params[p].values.size() != a.size)
+        c.fail(sp.params[p].key, "zipped with " + sp.params[a.params[0]].key + ": " +
+                                    std::to_string(sp.params[p].values.size()) + " values, expected " + std::to_string(a.size));
+    if (sp.count > kMaxCount / a.size) c.fail("parameters", "more than 1e9 variants");
+    sp.count *= a.size;
+  }
+}
+
+// metrics: summary.json keys, each once, none of the fixed columns.
+void parseMetrics(const Ctx& c, const YAML::Node& m, const YAML::Node& doc, SweepSpec& sp) {
+  if (!m || !m.IsSequence() || m.size() == 0)
+    c.fail("metrics", "expected a non-empty list of summary.json keys (e.g. [fell, foot_lift_time_s])", m ? m : doc);
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const std::string k = "metrics[" + std::to_string(i) + "]";
+    if (!m[i].IsScalar()) c.fail(k, "expected a summary.json key, got " + kindName(m[i]), m[i]);
+    const std::string name = m[i].Scalar();
+    if (name == "state_hash" || name == "error" || name == "wall_time_s")
+      c.fail(k, "'" + name + "' is always a column of results.csv", m[i]);
+    if (!knownMetric(name)) {
+      std::string list;
+      for (const std::string& x : collectableKeys())
+        if (x != "state_hash" && x != "error" && x != "wall_time_s") list += (list.empty() ? "" : ", ") + x;
+      c.fail(k, "unknown metric '" + name + "' (expected one of: " + list + ")", m[i]);
+    }
+    for (const std::string& prev : sp.metrics)
+      if (prev == name) c.fail(k, "metric '" + name + "' given twice", m[i]);
+    sp.metrics.push_back(name);
+  }
+}
+
+// Every value of every parameter through the scenario loader (the others at
+// their first values): an unknown key or a bad value is an error of the file.
+void checkParameterValues(const SweepSpec& sp) {
+  const std::string& source = sp.source;
   std::vector<std::size_t> choice(sp.params.size(), 0);
-  for (std::size_t p = 0; check_values && p < sp.params.size(); ++p) {
+  for (std::size_t p = 0; p < sp.params.size(); ++p) {
     std::set<std::string> seen;
     for (std::size_t v = 0; v < sp.params[p].values.size(); ++v) {
       if (!seen.insert(sp.params[p].values[v]).second) continue;
@@ -442,6 +460,32 @@ SweepSpec parseSweepText(const std::string& text, const std::string& source, con
       }
     }
   }
+}
+
+}  // namespace
+
+SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir, bool check_values,
+                         std::shared_ptr<const InputFiles> files) {
+  const Ctx c{source};
+  SweepSpec sp;
+  sp.source = source;
+  sp.text = text;
+  sp.files = std::move(files);
+  const YAML::Node doc = sweepDocument(c, text);
+  try {
+    checkKeys(c, doc, "", {"name", "description", "base", "set", "combine", "parameters", "metrics", "max_variants"});
+    parseBase(c, doc["base"], base_dir, sp);
+    checkName(c, doc["name"]);
+    parseSet(c, doc["set"], sp);
+    const std::string combine = parseCombine(c, doc["combine"]);
+    parseParameters(c, doc["parameters"], doc, sp);
+    combineAxes(c, combine, sp);
+    parseMetrics(c, doc["metrics"], doc, sp);
+    if (const YAML::Node mv = doc["max_variants"]) sp.max_variants = count(c, mv, "max_variants", 1, 1e9);
+  } catch (const YAML::Exception& e) {
+    c.fail("", "invalid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  }
+  if (check_values) checkParameterValues(sp);
   return sp;
 }
 
@@ -459,13 +503,8 @@ SweepSpec loadSweep(const std::string& path) {
   return sp;
 }
 
-std::uint64_t sweepInputsHash(const SweepSpec& sp) {
-  auto add = [](std::uint64_t h, const std::string& s) {
-    const std::uint64_t n = s.size();
-    return sim::fnv1a(s.data(), s.size(), sim::fnv1a(&n, 8, h));
-  };
-  std::uint64_t h = add(add(sim::kFnvOffset, sp.text), sp.base_text);
-  // The model files: variant 0's, and every variant's when robot.urdf is swept.
+std::vector<std::string> sweepModelPaths(const SweepSpec& sp) {
+  // Variant 0's model, and every variant's when robot.urdf is swept or set.
   bool model_swept = false;
   for (const SweepParameter& p : sp.params) model_swept = model_swept || p.key == "robot.urdf";
   for (const auto& [k, v] : sp.set) model_swept = model_swept || k == "robot.urdf";
@@ -479,12 +518,37 @@ std::uint64_t sweepInputsHash(const SweepSpec& sp) {
     }
     if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
   }
-  for (const std::string& m : models) {
-    std::ifstream in(m, std::ios::binary);
-    if (!in) throw ScenarioError(sp.source + ": cannot read the model '" + m + "' (to hash the sweep's inputs)");
-    h = add(add(h, m), std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
-  }
+  return models;
+}
+
+namespace {
+
+std::string readModel(const SweepSpec& sp, const std::string& m) {
+  std::string bytes, error;
+  if (!readInputFile(sp.files.get(), m, "URDF file", bytes, error))
+    throw ScenarioError(sp.source + ": cannot read the model '" + m + "' (to hash the sweep's inputs): " + error);
+  return bytes;
+}
+
+}  // namespace
+
+std::uint64_t sweepInputsHash(const SweepSpec& sp) {
+  auto add = [](std::uint64_t h, const std::string& s) {
+    const std::uint64_t n = s.size();
+    return sim::fnv1a(s.data(), s.size(), sim::fnv1a(&n, 8, h));
+  };
+  std::uint64_t h = add(add(sim::kFnvOffset, sp.text), sp.base_text);
+  for (const std::string& m : sweepModelPaths(sp)) h = add(add(h, m), readModel(sp, m));
   return h;
+}
+
+std::string sweepInputsRecord(const SweepSpec& sp) { return "fulcrum sweep inputs " + sim::hex64(sweepInputsHash(sp)) + "\n"; }
+
+InputFiles sweepInputFiles(const SweepSpec& sp) {
+  InputFiles f;
+  if (!sp.base_path.empty()) f.put(sp.base_path, sp.base_text);
+  for (const std::string& m : sweepModelPaths(sp)) f.put(m, readModel(sp, m));
+  return f;
 }
 
 void checkVariantCount(const SweepSpec& sp, bool yes) {

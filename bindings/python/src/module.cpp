@@ -661,14 +661,17 @@ PYBIND11_MODULE(_fulcrum, m) {
       },
       py::arg("path"), py::arg("out_dir"), py::arg("duration") = py::none());
 
-  // Sweeps (docs/sweeps.md): the sweep as the CLI reads it, and a batch of its
-  // variants run on local threads with the GIL released. fulcrum.sweep() and
-  // its Dask tasks are built on these two.
+  // Sweeps (docs/sweeps.md): the sweep as the CLI reads it, with every file its
+  // rows depend on gathered by content (the bundle), and a batch of its
+  // variants run from a bundle on local threads with the GIL released, never
+  // opening a file. fulcrum.sweep() and its Dask tasks are built on these two.
   m.def(
-      "_sweep_info",
+      "_sweep_bundle",
       [](const std::string& text, const std::string& source, const std::string& base_dir, bool yes) {
-        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir);
+        sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir);
         sc::checkVariantCount(sp, yes);
+        // Each file read once; the hash is taken of the bundle's bytes.
+        sp.files = std::make_shared<const sc::InputFiles>(sc::sweepInputFiles(sp));
         py::dict d;
         d["count"] = sp.count;
         d["header"] = sc::csvHeader(sp);
@@ -676,29 +679,57 @@ PYBIND11_MODULE(_fulcrum, m) {
         for (const auto& p : sp.params) keys.push_back(p.key);
         d["parameters"] = keys;
         d["metrics"] = sp.metrics;
-        return d;
+        const std::string inputs = sc::sweepInputsRecord(sp);
+        d["inputs"] = inputs;
+        py::list files;
+        for (const auto& [path, bytes] : sp.files->files) files.append(py::make_tuple(path, py::bytes(bytes)));
+        return py::make_tuple(d, py::make_tuple(text, source, base_dir, py::tuple(files), inputs));
       },
       py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("yes") = false);
   m.def(
       "_sweep_rows",
-      [](const std::string& text, const std::string& source, const std::string& base_dir, const std::vector<std::size_t>& indices,
-         unsigned jobs, bool check) {
-        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir, check);
+      [](const std::string& text, const std::string& source, const std::string& base_dir,
+         const std::vector<std::pair<std::string, std::string>>& files, const std::vector<std::size_t>& indices, unsigned jobs,
+         const std::string& inputs, const py::object& done) {
+        auto in = std::make_shared<sc::InputFiles>();
+        for (const auto& [path, bytes] : files) in->put(path, bytes);
+        in->sealed = true;  // never the filesystem: the rows are a function of these bytes
+        const sc::SweepSpec sp = sc::parseSweepText(text, source, base_dir, false, in);  // checked by _sweep_bundle
+        if (!inputs.empty() && sc::sweepInputsRecord(sp) != inputs)
+          throw sc::ScenarioError(source + ": the bundle's files do not give its inputs hash (" + oneLine(inputs) + ")");
         for (std::size_t i : indices)
           if (i >= sp.count) throw std::invalid_argument("variant " + std::to_string(i) + " is out of range (the sweep has " +
                                                          std::to_string(sp.count) + ")");
+        auto tuple = [](const sc::SweepRow& r) {
+          return py::make_tuple(r.index, r.values, r.metrics, r.state_hash, r.error, r.wall_time_s, r.steps, sc::csvLine(r));
+        };
+        // done(row): called in index order as each row and all before it are in
+        // (the Python error it raises stops the sweep and is raised here).
+        struct PythonRaised {};
+        std::function<void(const sc::SweepRow&)> each;
+        if (!done.is_none())
+          each = [&](const sc::SweepRow& r) {
+            py::gil_scoped_acquire gil;
+            try {
+              done(tuple(r));
+            } catch (py::error_already_set& e) {
+              e.restore();
+              throw PythonRaised{};
+            }
+          };
         std::vector<sc::SweepRow> rows;
-        {
+        try {
           py::gil_scoped_release release;
-          rows = sc::runVariants(sp, indices, jobs);
+          rows = sc::runVariants(sp, indices, jobs, each);
+        } catch (const PythonRaised&) {
+          throw py::error_already_set();
         }
         py::list out;
-        for (const sc::SweepRow& r : rows)
-          out.append(py::make_tuple(r.index, r.values, r.metrics, r.state_hash, r.error, r.wall_time_s, r.steps, sc::csvLine(r)));
+        for (const sc::SweepRow& r : rows) out.append(tuple(r));
         return out;
       },
-      py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("indices"), py::arg("jobs") = 0,
-      py::arg("check") = true);
+      py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("files"), py::arg("indices"), py::arg("jobs") = 0,
+      py::arg("inputs") = "", py::arg("done") = py::none());
 
   // fulcrum.view (docs/viewer.md): the page of a run, as `fulcrum view` writes it.
   m.def(

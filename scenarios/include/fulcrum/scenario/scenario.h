@@ -20,6 +20,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fulcrum/control/balance_controller.h"
@@ -128,6 +129,30 @@ struct OutputSpec {
   std::string view = "side";         // stick pictures: side (x-z) or front (y-z)
 };
 
+// Input files held in memory (docs/sweeps.md, "The inputs bundle"): each file
+// as (its path as the loader resolves it, its bytes), kept sorted by path. A
+// loader that reads an input (a sweep's base scenario, a scenario's URDF)
+// looks here first; a sealed set never falls back to the filesystem, so a
+// process given one (a Dask worker) never opens a path of the process that
+// made it. Any later loader of other inputs (included files, terrain tables)
+// reads them through readInputFile too.
+struct InputFiles {
+  std::vector<std::pair<std::string, std::string>> files;  // (path, bytes), sorted by path, each path once
+  bool sealed = false;
+  // The bytes of `path`, or null.
+  const std::string* find(const std::string& path) const;
+  // Adds (or replaces) a file, keeping the order.
+  void put(const std::string& path, std::string bytes);
+};
+
+// Reads the input file `path`: from `files` (may be null) if it holds it,
+// else from the filesystem unless `files` is sealed. On failure returns false
+// and sets `error` to "cannot open WHAT: no such file", "cannot read WHAT:
+// not a regular file", "cannot read WHAT: <errno text>", or, sealed, "cannot
+// open WHAT: not among the in-memory input files".
+bool readInputFile(const InputFiles* files, const std::string& path, const std::string& what, std::string& bytes,
+                   std::string& error);
+
 struct ScenarioSpec {
   std::string path;                  // the file (absolute; "" when parsed from text)
   std::string source;                // name used in messages (the file name)
@@ -137,6 +162,7 @@ struct ScenarioSpec {
   std::string description;
   // robot
   std::string model_path;            // the URDF, resolved against base_dir
+  std::shared_ptr<const InputFiles> files;  // in-memory inputs, looked up first (null: the filesystem only)
   bool floating = true;
   // How the URDF's inertias are treated (docs/conventions.md, "Inertia
   // policy"); set by the CLI's --strict-inertia etc., recorded in the log header.

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,7 @@ struct SweepSpec {
   std::string source;                // its name in messages
   std::string text;                  // the sweep file's text as read
   std::string base_text;             // the base scenario's YAML text
+  std::string base_path;             // the base scenario file as the sweep resolves it ("" when inline)
   std::string base_source;           // the base scenario's name in messages
   std::string base_dir;              // where the base scenario's relative paths start
   std::string base_name;             // the variants' scenario name
@@ -53,15 +55,19 @@ struct SweepSpec {
   std::vector<std::string> metrics;  // summary.json keys (results.csv's columns)
   std::size_t max_variants = kDefaultMaxVariants;
   std::size_t count = 0;             // the number of variants
+  // In-memory inputs (the base scenario, the models), read before the
+  // filesystem by the sweep and by every variant's Runner; null: none.
+  std::shared_ptr<const InputFiles> files;
 };
 
 // Parses sweep YAML text (`source` names it in errors, `base_dir` is where the
 // base scenario's path starts) or a file. Checks every parameter value against
 // the scenario loader (with the other parameters at their first values)
 // unless check_values is false (a Dask task of a sweep its client checked).
-// Throws ScenarioError.
+// `files`: in-memory inputs looked up before the filesystem (a sealed set:
+// instead of it; sweepInputFiles makes one). Throws ScenarioError.
 SweepSpec parseSweepText(const std::string& text, const std::string& source, const std::string& base_dir,
-                         bool check_values = true);
+                         bool check_values = true, std::shared_ptr<const InputFiles> files = nullptr);
 SweepSpec loadSweep(const std::string& path);
 // Throws ScenarioError when spec.count > spec.max_variants (unless `yes`).
 void checkVariantCount(const SweepSpec& spec, bool yes);
@@ -70,8 +76,19 @@ void checkVariantCount(const SweepSpec& spec, bool yes);
 // scenario's text and the bytes of every model file the variants load (the
 // base's robot.urdf, and each value of a swept robot.urdf). `fulcrum sweep`
 // stores it beside the results (DIR/results.inputs) and --resume refuses a
-// mismatch. Throws ScenarioError when a model file cannot be read.
+// mismatch. Each file is read from spec.files first. Throws ScenarioError
+// when a model file cannot be read.
 std::uint64_t sweepInputsHash(const SweepSpec& spec);
+// DIR/results.inputs: "fulcrum sweep inputs 0x<sweepInputsHash>\n".
+std::string sweepInputsRecord(const SweepSpec& spec);
+// The model files the variants load, as sweepInputsHash takes them (variant
+// 0's; every variant's when robot.urdf is swept or set), each once.
+std::vector<std::string> sweepModelPaths(const SweepSpec& spec);
+// Every file a row depends on, by content: the base scenario file (when the
+// base is a file) and each of sweepModelPaths. Parsed with these files sealed,
+// the sweep gives the same rows and the same sweepInputsHash without opening
+// a file (a Dask task; docs/sweeps.md, "The inputs bundle"). Throws ScenarioError.
+InputFiles sweepInputFiles(const SweepSpec& spec);
 
 // Variant i's value index per parameter, and its scenario (the base with the
 // set keys and the variant's values applied, then loaded). Throws ScenarioError.
