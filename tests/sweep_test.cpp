@@ -235,6 +235,65 @@ TEST(SweepRun, DivergingVariantIsARow) {
   EXPECT_EQ(csvLine(rows[1]).find('\n'), csvLine(rows[1]).size() - 1);
 }
 
+// The inputs bundle (docs/sweeps.md): a sweep parsed with sealed in-memory
+// files reads nothing from disk and gives the rows and the inputs hash of
+// those bytes, whatever the files at the same paths hold.
+TEST(SweepInputs, RowsComeFromTheInMemoryFiles) {
+  const SweepSpec disk = loadSweep(kGrid);
+  const InputFiles files = sweepInputFiles(disk);
+  const std::vector<std::string> models = sweepModelPaths(disk);
+  ASSERT_EQ(models.size(), 1u);
+  const std::string urdf_path = models[0];
+  EXPECT_EQ(fs::path(urdf_path).filename(), "paper_pendulum.urdf");
+  ASSERT_EQ(files.files.size(), 2u);  // the base scenario and its URDF, sorted by path
+  EXPECT_LT(files.files[0].first, files.files[1].first);
+  ASSERT_NE(files.find(disk.base_path), nullptr);
+  EXPECT_EQ(*files.find(disk.base_path), disk.base_text);
+  ASSERT_NE(files.find(urdf_path), nullptr);
+  EXPECT_EQ(*files.find(urdf_path), readWhole(urdf_path));
+  const std::string dir = fs::path(disk.path).parent_path().string();
+  auto parse = [&](const InputFiles& f) {
+    auto sealed = std::make_shared<InputFiles>(f);
+    sealed->sealed = true;
+    return parseSweepText(disk.text, disk.source, dir, true, sealed);
+  };
+  auto line = [](const SweepRow& r) { return withoutWallTime(csvLine(r)); };
+  const SweepSpec same = parse(files);
+  EXPECT_EQ(sweepInputsHash(same), sweepInputsHash(disk));
+  EXPECT_EQ(sweepInputsRecord(same), sweepInputsRecord(disk));
+  for (std::size_t i : {0u, 5u, 11u}) EXPECT_EQ(line(runVariant(same, i)), line(runVariant(disk, i)));
+  // Other bytes at the same path (the upper link 12 -> 13 kg): another hash, other rows.
+  InputFiles heavier = files;
+  std::string urdf = *files.find(urdf_path);
+  const std::string mass = "<mass value=\"12.0\"/>";
+  ASSERT_NE(urdf.find(mass), std::string::npos);
+  urdf.replace(urdf.find(mass), mass.size(), "<mass value=\"13.0\"/>");
+  heavier.put(urdf_path, urdf);
+  ASSERT_EQ(heavier.files.size(), 2u);
+  const SweepSpec other = parse(heavier);
+  EXPECT_NE(sweepInputsHash(other), sweepInputsHash(disk));
+  const SweepRow heavy = runVariant(other, 11), light = runVariant(disk, 11);
+  EXPECT_TRUE(heavy.error.empty()) << heavy.error;
+  EXPECT_NE(heavy.state_hash, light.state_hash);
+  // Sealed without the URDF: the row's error names it (the file on disk is not opened).
+  InputFiles no_urdf;
+  no_urdf.put(disk.base_path, disk.base_text);
+  const SweepSpec missing = parse(no_urdf);
+  const SweepRow r = runVariant(missing, 0);
+  EXPECT_NE(r.error.find(urdf_path + ": cannot open URDF file: not among the in-memory input files"), std::string::npos)
+      << r.error;
+  EXPECT_THROW(sweepInputsHash(missing), ScenarioError);
+  // Sealed without the base scenario: the sweep's base: is an error of the file.
+  try {
+    parse(InputFiles{});
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("pendulum_grid.yaml: base: cannot read the scenario '" + disk.base_path + "'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // pushes[i].impulse and direction_deg (docs/scenarios.md, "pushes"): the
 // force is impulse / duration along the direction; force and impulse together
 // are refused.
