@@ -28,4 +28,4 @@ export FULCRUM_TEST_TIME_SCALE=5  # the CLI tests' subprocess timeouts (tests/cl
 # runs under them in viewer.cli), and the peak-memory comparison (memory.*:
 # ASan's shadow memory is not the program's; the streaming code runs under the
 # sanitizers in the scenario and log tests).
-ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" --timeout 1800 -E '^install\.|^scenario\.paper\.|^viewer\.browser$|^memory\.'
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS" --timeout 1800 -E '^install\.|^scenario\.paper\.|^viewer\.browser|^memory\.'

@@ -99,35 +99,29 @@ std::string unknownJoint(const std::string& name, const Model& m) {
   return "unknown joint '" + name + "' (not a movable joint of model '" + m.name + "')";
 }
 
-}  // namespace
-
-Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
-  const ScenarioSpec& s = spec_;
-  // The URDF: read once (from the in-memory inputs first), hashed and parsed from the same bytes.
-  {
-    std::string error;
-    if (!readInputFile(s.files.get(), s.model_path, "URDF file", urdf_, error)) fail(s, "robot.urdf", s.model_path + ": " + error);
-  }
+// The URDF: read once (from the in-memory inputs first), hashed and parsed
+// from the same bytes; physics.gravity set (the URDF has none).
+Model loadModel(const ScenarioSpec& s, std::string& urdf, std::vector<std::string>& warnings) {
+  std::string error;
+  if (!readInputFile(s.files.get(), s.model_path, "URDF file", urdf, error)) fail(s, "robot.urdf", s.model_path + ": " + error);
   Model model;
   try {
     robots::UrdfResult loaded =
-        robots::loadUrdfString(urdf_, s.model_path, robots::UrdfOptions::with(s.floating, s.inertia_policy));
+        robots::loadUrdfString(urdf, s.model_path, robots::UrdfOptions::with(s.floating, s.inertia_policy));
     model = std::move(loaded.model);
-    model_warnings_ = std::move(loaded.warnings);
+    warnings = std::move(loaded.warnings);
   } catch (const ModelError& e) {
     std::string msg = e.what();
     if (msg.rfind(s.model_path, 0) != 0) msg = s.model_path + ": " + msg;
     fail(s, "robot.urdf", msg);
   }
-  model.gravity = s.gravity;  // physics.gravity (the URDF has none)
-  model_hash_ = io::modelFileHash(urdf_, model);
-  try {
-    ground_ = makeGround(s.ground);
-  } catch (const std::invalid_argument& e) {
-    fail(s, "ground", e.what());
-  }
+  model.gravity = s.gravity;
+  return model;
+}
 
-  // Actuators in model joint order; their constant commands.
+// The actuated joints in model joint order: each listed one, else the default
+// actuator when the scenario has one.
+std::vector<ActuatorEntry> actuatorsInJointOrder(const ScenarioSpec& s, const Model& model) {
   for (const ActuatorEntry& a : s.listed_actuators)
     if (model.jointIndex(a.spec.joint) < 0) fail(s, "actuators.joints." + a.spec.joint, unknownJoint(a.spec.joint, model));
   std::vector<ActuatorEntry> acts;
@@ -142,10 +136,11 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
       acts.push_back(a);
     }
   }
-  std::vector<sim::ActuatorSpec> specs;
-  for (const ActuatorEntry& a : acts) specs.push_back(a.spec);
+  return acts;
+}
 
-  // Sole and sensor frames, reported with their YAML keys.
+// Sole and sensor frames, reported with their YAML keys.
+void checkSoleFrames(const ScenarioSpec& s, const Model& model) {
   for (std::size_t k = 0; k < s.soles.size(); ++k) {
     const std::string w = "contact.soles[" + std::to_string(k) + "]";
     const int f = model.frameIndex(s.soles[k].frame);
@@ -156,13 +151,16 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     if (!sf.empty() && model.frameIndex(sf) < 0)
       fail(s, w + ".sensor_frame", "unknown frame '" + sf + "' in model '" + model.name + "'");
   }
+}
 
-  // Initial state (names checked against the model).
+// initial.joints / initial.velocities: names checked against the model, and
+// a joint position within its limits. At a limit is a pose; beyond it is a
+// typo (degrees for radians, say): the simulator has no joint stops to bring
+// it back.
+void checkInitialJoints(const ScenarioSpec& s, const Model& model) {
   for (const auto& [name, value] : s.q0) {
     const int j = model.jointIndex(name);
     if (j < 0) fail(s, "initial.joints." + name, unknownJoint(name, model));
-    // At a limit is a pose; beyond it is a typo (degrees for radians, say):
-    // the simulator has no joint stops to bring it back.
     const JointLimits& L = model.limits[j];
     if (value < L.lower || value > L.upper)
       fail(s, "initial.joints." + name,
@@ -171,69 +169,208 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
   }
   for (const auto& [name, value] : s.v0)
     if (model.jointIndex(name) < 0) fail(s, "initial.velocities." + name, unknownJoint(name, model));
-  BaseSpec base = s.base.value_or(BaseSpec{});
+}
+
+// The floating base's entries of q0 and v0 (v in the base frame) from initial.base.
+void placeBase(const Model& model, const BaseSpec& base, VecX& q0, VecX& v0) {
+  if (!model.floating) return;
+  q0.segment<3>(0) = base.position;
+  q0[3] = base.orientation.w();
+  q0[4] = base.orientation.x();
+  q0[5] = base.orientation.y();
+  q0[6] = base.orientation.z();
+  const Mat3 R = base.orientation.toRotationMatrix();
+  v0.segment<3>(0) = R.transpose() * base.angular_velocity;
+  v0.segment<3>(3) = R.transpose() * base.linear_velocity;
+}
+
+// initial.settle: how far to lower the robot along world z (at t = 0) for the
+// sole points' normal springs to carry the weight's component along the
+// ground normal, M (-g . n): sum_i k_i max(0, s - h_i) = M (-g . n), h_i the
+// height of point i above the ground (along n) and s the sinking along n.
+// Only the points that reach the ground count (a lifted foot, or the raised
+// edge of a sole that is not parallel to the ground, carries nothing); the
+// left side is piecewise linear and increasing in s, so it is solved exactly.
+double settleDrop(const ScenarioSpec& s, const Model& model, const sim::Ground& ground, const VecX& q0) {
+  if (!model.floating) fail(s, "initial.settle", "needs a floating base (robot.floating: true)");
+  if (s.soles.empty()) fail(s, "initial.settle", "needs at least one sole (contact.soles)");
+  Data d(model);
+  forwardKinematics(model, d, q0);
+  updateFramePlacements(model, d);
+  centerOfMass(model, d, q0);
+  Transform X_WG;
+  Motion vg;
+  ground.evaluate(0.0, X_WG, vg);
+  const Vec3 normal = X_WG.R.col(2);
+  const double load = -d.mass * model.gravity.dot(normal);
+  if (!(load > 0.0)) fail(s, "initial.settle", "gravity does not press the robot onto the ground (physics.gravity)");
+  std::vector<std::pair<double, double>> points;  // (height along the normal, stiffness)
+  for (const sim::SoleSpec& sp : s.soles) {
+    const Transform X = solePose(model, d, sp);
+    for (int iy = 0; iy < sp.ny; ++iy)
+      for (int ix = 0; ix < sp.nx; ++ix) {
+        const Vec3 p = X.actPoint(Vec3(sp.length * (static_cast<double>(ix) / (sp.nx - 1) - 0.5),
+                                       sp.width * (static_cast<double>(iy) / (sp.ny - 1) - 0.5), 0.0));
+        points.emplace_back(X_WG.actInvPoint(p).z(), sp.params.stiffness);
+      }
+  }
+  std::sort(points.begin(), points.end());
+  // Walk up the sorted heights: with the first m points in contact the force
+  // is K s - sum k_i h_i (K = sum k_i); the root is in [h_m-1, h_m].
+  double K = 0.0, Kh = 0.0, sink = 0.0;
+  for (std::size_t m = 0; m < points.size(); ++m) {
+    K += points[m].second;
+    Kh += points[m].second * points[m].first;
+    sink = (load + Kh) / K;
+    if (m + 1 == points.size() || sink <= points[m + 1].first) break;
+  }
+  // Moving the base by dz along world z moves the points by dz n_z along the ground normal.
+  return sink / std::max(normal.z(), 1e-6);
+}
+
+// The command script: constant commands (position mode holds q0 without one),
+// then the changes by step.
+CommandScript commandScript(const ScenarioSpec& s, const Model& model, const std::vector<ActuatorEntry>& acts,
+                            const VecX& q0) {
+  CommandScript script;
+  script.dt = s.config.dt;
+  for (const ActuatorEntry& a : acts) {
+    const int j = model.jointIndex(a.spec.joint);
+    const double hold = a.spec.mode == sim::ActuatorMode::Position ? q0[model.jointQ(j)] : 0.0;
+    script.value.push_back(a.has_command ? a.command : hold);
+    script.rate.push_back(a.has_command ? a.rate : 0.0);
+  }
+  for (std::size_t i = 0; i < s.commands.size(); ++i) {
+    const CommandSpec& c = s.commands[i];
+    const auto it = std::find_if(acts.begin(), acts.end(), [&](const ActuatorEntry& a) { return a.spec.joint == c.joint; });
+    if (model.jointIndex(c.joint) < 0) fail(s, "commands[" + std::to_string(i) + "].joint", unknownJoint(c.joint, model));
+    if (it == acts.end()) fail(s, "commands[" + std::to_string(i) + "].joint", "joint '" + c.joint + "' has no actuator");
+    script.changes.push_back({stepsFor(c.t, s.config.dt), static_cast<std::size_t>(it - acts.begin()), c.value, c.rate});
+  }
+  std::stable_sort(script.changes.begin(), script.changes.end(),
+                   [](const CommandScript::Change& a, const CommandScript::Change& b) { return a.step < b.step; });
+  return script;
+}
+
+// The support soles: the balance controller's, or every sole.
+std::vector<int> chooseSupportSoles(const ScenarioSpec& s, const std::vector<sim::Sole>& soles) {
+  auto soleIndex = [&](const std::string& name) {
+    for (std::size_t k = 0; k < soles.size(); ++k)
+      if (soles[k].spec.name == name) return static_cast<int>(k);
+    return -1;
+  };
+  std::vector<int> support;
+  if (s.balance)
+    for (const auto& f : s.balance->support) support.push_back(soleIndex(f.sole));
+  else
+    for (std::size_t k = 0; k < soles.size(); ++k) support.push_back(static_cast<int>(k));
+  return support;
+}
+
+// The balance controller's configuration; gains from the poles are placed for
+// the initial pose's CoG height above the support soles' mean.
+control::BalanceControllerConfig balanceConfig(const ScenarioSpec& s, const Model& model,
+                                               const std::vector<sim::Sole>& soles, const std::vector<int>& support,
+                                               const VecX& q0) {
+  const BalanceSpec& b = *s.balance;
+  control::BalanceControllerConfig c;
+  c.support = b.support;
+  c.balance = b.balance;
+  c.pitch = b.pitch;
+  c.roll = b.roll;
+  c.kind = b.kind;
+  c.loop.C = control::parseTransferFunction(b.C);
+  c.loop.CA = control::parseTransferFunction(b.CA);
+  c.loop.CB = control::parseTransferFunction(b.CB);
+  c.omega_limit = b.omega_limit;
+  c.offsets = b.offsets;
+  if (!b.use_poles) {
+    c.gains = b.gains;
+    return c;
+  }
+  Data d(model);
+  forwardKinematics(model, d, q0);
+  updateFramePlacements(model, d);
+  centerOfMass(model, d, q0);
+  Vec3 sp = Vec3::Zero();
+  for (int k : support) sp += solePose(model, d, soles[k].spec).p;
+  sp /= static_cast<double>(support.size());
+  const double h = d.com.z() - sp.z();
+  if (!(h > 0)) fail(s, "controller.balance.poles", "the centre of gravity is not above the support point at the initial pose");
+  try {
+    c.gains = control::BalanceGains::fromPoles(d.mass, h, model.gravity.norm(), b.pole_a, b.pole_b);
+  } catch (const std::invalid_argument& e) {
+    fail(s, "controller.balance.poles", e.what());
+  }
+  return c;
+}
+
+}  // namespace
+
+Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
+  const ScenarioSpec& s = spec_;
+  Model model = loadModel(s, urdf_, model_warnings_);
+  model_hash_ = io::modelFileHash(urdf_, model);
+  try {
+    ground_ = makeGround(s.ground);
+  } catch (const std::invalid_argument& e) {
+    fail(s, "ground", e.what());
+  }
+  const std::vector<ActuatorEntry> acts = actuatorsInJointOrder(s, model);
+  std::vector<sim::ActuatorSpec> specs;
+  for (const ActuatorEntry& a : acts) specs.push_back(a.spec);
+  checkSoleFrames(s, model);
+
+  // The initial state.
+  checkInitialJoints(s, model);
   q0_ = model.neutral();
   v0_ = VecX::Zero(model.nv);
   for (const auto& [name, value] : s.q0) q0_[model.jointQ(model.jointIndex(name))] = value;
   for (const auto& [name, value] : s.v0) v0_[model.jointV(model.jointIndex(name))] = value;
-  auto setBase = [&]() {
-    if (!model.floating) return;
-    q0_.segment<3>(0) = base.position;
-    q0_[3] = base.orientation.w();
-    q0_[4] = base.orientation.x();
-    q0_[5] = base.orientation.y();
-    q0_[6] = base.orientation.z();
-    const Mat3 R = base.orientation.toRotationMatrix();
-    v0_.segment<3>(0) = R.transpose() * base.angular_velocity;
-    v0_.segment<3>(3) = R.transpose() * base.linear_velocity;
-  };
-  setBase();
+  BaseSpec base = s.base.value_or(BaseSpec{});
+  placeBase(model, base, q0_, v0_);
   if (s.settle) {
-    if (!model.floating) fail(s, "initial.settle", "needs a floating base (robot.floating: true)");
-    if (s.soles.empty()) fail(s, "initial.settle", "needs at least one sole (contact.soles)");
-    // Lower the robot along world z (at t = 0) to the depth at which the sole
-    // points' normal springs carry the weight's component along the ground
-    // normal, M (-g . n): sum_i k_i max(0, s - h_i) = M (-g . n), h_i the height
-    // of point i above the ground (along n) and s the sinking along n. Only the
-    // points that reach the ground count (a lifted foot, or the raised edge of a
-    // sole that is not parallel to the ground, carries nothing); the left side is
-    // piecewise linear and increasing in s, so it is solved exactly.
-    Data d(model);
-    forwardKinematics(model, d, q0_);
-    updateFramePlacements(model, d);
-    centerOfMass(model, d, q0_);
-    Transform X_WG;
-    Motion vg;
-    ground_->evaluate(0.0, X_WG, vg);
-    const Vec3 normal = X_WG.R.col(2);
-    const double load = -d.mass * model.gravity.dot(normal);
-    if (!(load > 0.0)) fail(s, "initial.settle", "gravity does not press the robot onto the ground (physics.gravity)");
-    std::vector<std::pair<double, double>> points;  // (height along the normal, stiffness)
-    for (const sim::SoleSpec& sp : s.soles) {
-      const Transform X = solePose(model, d, sp);
-      for (int iy = 0; iy < sp.ny; ++iy)
-        for (int ix = 0; ix < sp.nx; ++ix) {
-          const Vec3 p = X.actPoint(Vec3(sp.length * (static_cast<double>(ix) / (sp.nx - 1) - 0.5),
-                                         sp.width * (static_cast<double>(iy) / (sp.ny - 1) - 0.5), 0.0));
-          points.emplace_back(X_WG.actInvPoint(p).z(), sp.params.stiffness);
-        }
-    }
-    std::sort(points.begin(), points.end());
-    // Walk up the sorted heights: with the first m points in contact the force
-    // is K s - sum k_i h_i (K = sum k_i); the root is in [h_m-1, h_m].
-    double K = 0.0, Kh = 0.0, sink = 0.0;
-    for (std::size_t m = 0; m < points.size(); ++m) {
-      K += points[m].second;
-      Kh += points[m].second * points[m].first;
-      sink = (load + Kh) / K;
-      if (m + 1 == points.size() || sink <= points[m + 1].first) break;
-    }
-    // Moving the base by dz along world z moves the points by dz n_z along the ground normal.
-    base.position.z() -= sink / std::max(normal.z(), 1e-6);
-    setBase();
+    base.position.z() -= settleDrop(s, model, *ground_, q0_);
+    placeBase(model, base, q0_, v0_);
   }
 
-  // Pushes: the bodies they act on (one external wrench slot per body) and their steps.
+  planPushes(model);
+  CommandScript script = commandScript(s, model, acts, q0_);
+  try {
+    world_ = std::make_unique<sim::World>(std::move(model), ground_, s.soles, specs, s.config, s.sensor_frames);
+  } catch (const ModelError& e) {
+    fail(s, "", e.what());
+  } catch (const std::invalid_argument& e) {
+    fail(s, "", e.what());
+  }
+  sim::World& w = *world_;
+  const Model& wm = w.model();
+  data_ = Data(wm);
+
+  support_ = chooseSupportSoles(s, w.contact().soles());
+  if (s.balance) balance_cfg_ = balanceConfig(s, wm, w.contact().soles(), support_, q0_);
+  try {
+    controller_ = std::make_unique<ScenarioController>(w, std::move(script), balance_cfg_, s.motion, q0_);
+  } catch (const ModelError& e) {
+    fail(s, s.motion && !std::string(e.what()).starts_with("balance") ? "motion" : "controller.balance", e.what());
+  } catch (const std::invalid_argument& e) {
+    fail(s, std::string(e.what()).starts_with("balance") ? "controller.balance" : "motion", e.what());
+  }
+  w.setController(controller_.get());
+  try {
+    w.reset(q0_, v0_);
+  } catch (const std::invalid_argument& e) {
+    fail(s, "initial", e.what());
+  }
+  initial_ = w.save();
+
+  if (s.metrics == MetricsKind::Auto) kind_ = (support_.size() >= 2 || wm.njoints >= 8) ? MetricsKind::Humanoid : MetricsKind::Pendulum;
+  else kind_ = s.metrics;
+}
+
+// Pushes: the bodies they act on (one external wrench slot per body) and their steps.
+void Runner::planPushes(const Model& model) {
+  const ScenarioSpec& s = spec_;
   const double dt = s.config.dt;
   for (std::size_t i = 0; i < s.pushes.size(); ++i) {
     const PushSpec& p = s.pushes[i];
@@ -256,100 +393,6 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
     push_.push_back(e);
   }
   ext_.assign(ext_bodies_.size(), Force::Zero());
-
-  // The command script: constant commands (position mode holds q0 without one),
-  // then the changes by step.
-  CommandScript script;
-  script.dt = dt;
-  for (const ActuatorEntry& a : acts) {
-    const int j = model.jointIndex(a.spec.joint);
-    const double hold = a.spec.mode == sim::ActuatorMode::Position ? q0_[model.jointQ(j)] : 0.0;
-    script.value.push_back(a.has_command ? a.command : hold);
-    script.rate.push_back(a.has_command ? a.rate : 0.0);
-  }
-  for (std::size_t i = 0; i < s.commands.size(); ++i) {
-    const CommandSpec& c = s.commands[i];
-    const auto it = std::find_if(acts.begin(), acts.end(), [&](const ActuatorEntry& a) { return a.spec.joint == c.joint; });
-    if (model.jointIndex(c.joint) < 0) fail(s, "commands[" + std::to_string(i) + "].joint", unknownJoint(c.joint, model));
-    if (it == acts.end()) fail(s, "commands[" + std::to_string(i) + "].joint", "joint '" + c.joint + "' has no actuator");
-    script.changes.push_back({stepsFor(c.t, dt), static_cast<std::size_t>(it - acts.begin()), c.value, c.rate});
-  }
-  std::stable_sort(script.changes.begin(), script.changes.end(),
-                   [](const CommandScript::Change& a, const CommandScript::Change& b) { return a.step < b.step; });
-
-  try {
-    world_ = std::make_unique<sim::World>(std::move(model), ground_, s.soles, specs, s.config, s.sensor_frames);
-  } catch (const ModelError& e) {
-    fail(s, "", e.what());
-  } catch (const std::invalid_argument& e) {
-    fail(s, "", e.what());
-  }
-  sim::World& w = *world_;
-  const Model& wm = w.model();
-  data_ = Data(wm);
-
-  // Support soles: the balance controller's, or every sole.
-  const auto& soles = w.contact().soles();
-  auto soleIndex = [&](const std::string& name) {
-    for (std::size_t k = 0; k < soles.size(); ++k)
-      if (soles[k].spec.name == name) return static_cast<int>(k);
-    return -1;
-  };
-  if (s.balance)
-    for (const auto& f : s.balance->support) support_.push_back(soleIndex(f.sole));
-  else
-    for (std::size_t k = 0; k < soles.size(); ++k) support_.push_back(static_cast<int>(k));
-
-  if (s.balance) {
-    const BalanceSpec& b = *s.balance;
-    control::BalanceControllerConfig c;
-    c.support = b.support;
-    c.balance = b.balance;
-    c.pitch = b.pitch;
-    c.roll = b.roll;
-    c.kind = b.kind;
-    c.loop.C = control::parseTransferFunction(b.C);
-    c.loop.CA = control::parseTransferFunction(b.CA);
-    c.loop.CB = control::parseTransferFunction(b.CB);
-    c.omega_limit = b.omega_limit;
-    c.offsets = b.offsets;
-    if (b.use_poles) {
-      Data d(wm);
-      forwardKinematics(wm, d, q0_);
-      updateFramePlacements(wm, d);
-      centerOfMass(wm, d, q0_);
-      Vec3 sp = Vec3::Zero();
-      for (int k : support_) sp += solePose(wm, d, soles[k].spec).p;
-      sp /= static_cast<double>(support_.size());
-      const double h = d.com.z() - sp.z();
-      if (!(h > 0)) fail(s, "controller.balance.poles", "the centre of gravity is not above the support point at the initial pose");
-      try {
-        c.gains = control::BalanceGains::fromPoles(d.mass, h, wm.gravity.norm(), b.pole_a, b.pole_b);
-      } catch (const std::invalid_argument& e) {
-        fail(s, "controller.balance.poles", e.what());
-      }
-    } else {
-      c.gains = b.gains;
-    }
-    balance_cfg_ = c;
-  }
-  try {
-    controller_ = std::make_unique<ScenarioController>(w, std::move(script), balance_cfg_, s.motion, q0_);
-  } catch (const ModelError& e) {
-    fail(s, s.motion && !std::string(e.what()).starts_with("balance") ? "motion" : "controller.balance", e.what());
-  } catch (const std::invalid_argument& e) {
-    fail(s, std::string(e.what()).starts_with("balance") ? "controller.balance" : "motion", e.what());
-  }
-  w.setController(controller_.get());
-  try {
-    w.reset(q0_, v0_);
-  } catch (const std::invalid_argument& e) {
-    fail(s, "initial", e.what());
-  }
-  initial_ = w.save();
-
-  if (s.metrics == MetricsKind::Auto) kind_ = (support_.size() >= 2 || wm.njoints >= 8) ? MetricsKind::Humanoid : MetricsKind::Pendulum;
-  else kind_ = s.metrics;
 }
 
 void Runner::reset() {

@@ -354,6 +354,7 @@ class Runner {
   bool external_control_ = false;
   sim::SimState initial_;            // the state after construction (reset() restores it)
   void applyPushes();
+  void planPushes(const Model& model);  // the constructor's step: push_, ext_bodies_, ext_names_, ext_
   struct Push {
     long first = 0, end = 1;
     int slot = 0, body = 0, frame = -1;
