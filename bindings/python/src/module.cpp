@@ -450,28 +450,9 @@ py::dict sensorsDict(const fulcrum::SensorReadings& s) {
   return d;
 }
 
-}  // namespace
+// ---- the module's parts ---------------------------------------------------------
 
-PYBIND11_MODULE(_fulcrum, m) {
-  m.doc() = "Fulcrum whole-body dynamics (C++ extension; use the package `fulcrum`)";
-  m.attr("__version__") = fulcrum::kVersion;
-
-  static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
-  error.doc() = "Any failure of the engine, with the one-line message the fulcrum CLI prints.";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const py::builtin_exception&) {
-      throw;  // ValueError, TypeError, ...: pybind11 translates those
-    } catch (const py::error_already_set&) {
-      throw;
-    } catch (const std::bad_alloc&) {
-      throw;
-    } catch (const std::exception& e) {
-      PyErr_SetString(error.ptr(), oneLine(e.what()).c_str());
-    }
-  });
-
+void bindModel(py::module_& m) {
   // ---- Model ----
   py::class_<Model, ModelPtr>(m, "Model", "A rigid-body tree (fulcrum::Model); read-only but for gravity.")
       .def_property_readonly("name", [](const Model& x) { return x.name; })
@@ -513,7 +494,9 @@ PYBIND11_MODULE(_fulcrum, m) {
 
   m.def("load_urdf", &loadUrdf, py::arg("path"), py::arg("floating") = true,
         "Loads a URDF file (floating: a free-flyer at the root link).");
+}
 
+void bindAlgorithms(py::module_& m) {
   // ---- Data ----
   py::class_<PyData>(m, "Data", "Per-call buffers of the algorithms for one Model (fulcrum::Data).")
       .def(py::init([](ModelPtr mp) {
@@ -571,7 +554,9 @@ PYBIND11_MODULE(_fulcrum, m) {
   m.def("aba_batch", &abaBatch, py::arg("model"), py::arg("Q"), py::arg("V"), py::arg("TAU"), py::arg("threads") = 0,
         "aba on every row of Q (N, nq), V (N, nv), TAU (N, nv) -> (N, nv); threads 0: all cores. The GIL is released; "
         "the result is bit-identical to a loop of aba for any number of threads.");
+}
 
+void bindSimulation(py::module_& m) {
   // ---- Simulation ----
   py::class_<Simulation>(m, "Simulation", "A YAML scenario (docs/scenarios.md) ready to step.")
       .def(py::init<const std::string&, std::optional<double>>(), py::arg("path"), py::arg("duration") = py::none())
@@ -661,7 +646,9 @@ PYBIND11_MODULE(_fulcrum, m) {
         return py::make_tuple(res.files, oneLine(res.error));
       },
       py::arg("path"), py::arg("out_dir"), py::arg("duration") = py::none());
+}
 
+void bindSweeps(py::module_& m) {
   // Sweeps (docs/sweeps.md): the sweep as the CLI reads it, with every file its
   // rows depend on gathered by content (the bundle), and a batch of its
   // variants run from a bundle on local threads with the GIL released, never
@@ -731,7 +718,9 @@ PYBIND11_MODULE(_fulcrum, m) {
       },
       py::arg("text"), py::arg("source"), py::arg("base_dir"), py::arg("files"), py::arg("indices"), py::arg("jobs") = 0,
       py::arg("inputs") = "", py::arg("done") = py::none());
+}
 
+void bindView(py::module_& m) {
   // fulcrum.view (docs/viewer.md): the page of a run, as `fulcrum view` writes it.
   m.def(
       "_view",
@@ -755,4 +744,33 @@ PYBIND11_MODULE(_fulcrum, m) {
         return py::make_tuple(r.path, r.bytes, r.frames, r.warnings);
       },
       py::arg("run"), py::arg("out"), py::arg("fps"), py::arg("signals"), py::arg("viewer_dir"), py::arg("replay"));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_fulcrum, m) {
+  m.doc() = "Fulcrum whole-body dynamics (C++ extension; use the package `fulcrum`)";
+  m.attr("__version__") = fulcrum::kVersion;
+
+  static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
+  error.doc() = "Any failure of the engine, with the one-line message the fulcrum CLI prints.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const py::builtin_exception&) {
+      throw;  // ValueError, TypeError, ...: pybind11 translates those
+    } catch (const py::error_already_set&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      PyErr_SetString(error.ptr(), oneLine(e.what()).c_str());
+    }
+  });
+
+  bindModel(m);
+  bindAlgorithms(m);
+  bindSimulation(m);
+  bindSweeps(m);
+  bindView(m);
 }
