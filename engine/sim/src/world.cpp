@@ -59,11 +59,12 @@ Vec3 dexpInv(const Vec3& phi, const Vec3& w) {
 }  // namespace
 
 World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<SoleSpec> soles,
-             std::vector<ActuatorSpec> actuators, WorldConfig config, std::vector<std::string> sensor_frames)
+             std::vector<ActuatorSpec> actuators, WorldConfig config, std::vector<std::string> sensor_frames,
+             std::vector<GeometrySpec> geometries)
     : model_(std::move(model)),
       data_(model_),
       ground_(std::move(ground)),
-      contact_(model_, soles),
+      contact_(model_, soles, geometries),
       actuators_(std::move(actuators)),
       config_(config) {
   implicit_ = config_.implicit_servo_damping && config_.integrator == Integrator::SemiImplicitEuler;
@@ -127,7 +128,8 @@ World::World(Model model, std::shared_ptr<const Ground> ground, std::vector<Sole
   const int nv = model_.nv;
   state_.q = model_.neutral();
   state_.v = VecX::Zero(nv);
-  state_.contact.assign(contact_.numPoints(), ContactPointState());
+  state_.contact.assign(static_cast<std::size_t>(contact_.numPoints() + contact_.numGeometryPoints()), ContactPointState());
+  geom_contacts_.assign(static_cast<std::size_t>(contact_.numGeometryPoints()), GeometryContact());
   state_.commands.value.assign(actuators_.size(), 0.0);
   state_.commands.rate.assign(actuators_.size(), 0.0);
   state_.rng = config_.noise.seed;
@@ -281,6 +283,7 @@ void World::computeActuatorTorques(const VecX& q, const VecX& v) {
 void World::evaluateContact(const VecX& q, const VecX& v, double t, bool update_anchors) {
   forwardKinematics(model_, data_, q, v);
   contact_.compute(model_, data_, *ground_, t, state_.contact, update_anchors, fext_, wrenches_);
+  contact_.computeGeometry(model_, data_, *ground_, t, config_.dt, state_.contact, update_anchors, fext_, geom_contacts_);
   for (int b = 0; b < model_.nb; ++b) fext_[b] += fuser_[b];
 }
 

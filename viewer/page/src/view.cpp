@@ -163,8 +163,10 @@ std::vector<std::uint8_t> replayedStatus(scenario::Runner& run, const io::LogRea
   scenario::ReplayResult r;
   try {
     r = scenario::replayLog(run, log, [&](long i) {
+      const auto& points = run.world().state().contact;  // the soles' points, then the geometries' slots
+      const std::size_t np = static_cast<std::size_t>(run.world().contact().numPoints());
       for (; next < rec.size() && rec[next] == i; ++next)
-        for (const sim::ContactPointState& p : run.world().state().contact) out.push_back(static_cast<std::uint8_t>(p.status));
+        for (std::size_t k = 0; k < np; ++k) out.push_back(static_cast<std::uint8_t>(points[k].status));
       return next < rec.size();
     });
   } catch (const std::exception& e) {

@@ -61,6 +61,56 @@ struct ContactPointState {
   PointContact status = PointContact::Lifted;
 };
 
+// ---- collision geometry (docs/contact.md, "Collision geometry") -------------
+//
+// A geometry on a body touches the ground through a fixed set of contact
+// points ("slots"): a sphere 1 (its lowest point), a capsule 2 (the lowest
+// points of its end spheres), a cylinder 6 (per cap the lowest rim point and
+// the rim points 120 degrees either side of it), a box 8 (its corners), a
+// convex hull its vertices. Each slot that penetrates is a compliant point
+// contact: the normal force as a sole point's, f_n = max(0, k d - c d'), and
+// the tangential element an elasto-plastic spring-damper whose elongation e
+// (ground axes, in the slot's ContactPointState::anchor) grows with the slip
+// velocity of the body at the contact point, e += dt v_t, and is shortened
+// along its own line when k |e| would exceed mu f_n. The contact point is the
+// slot's deepest point moved up to the ground surface (p + d n): for a sphere
+// or a cylinder rolling without slipping its velocity is zero, so rolling is
+// not braked (a spring anchored to a material point would brake it).
+enum class GeometryKind : unsigned char { Sphere = 0, Capsule = 1, Cylinder = 2, Box = 3, Convex = 4 };
+const char* geometryKindName(GeometryKind k);
+
+struct GeometrySpec {
+  std::string name;          // e.g. "left_knee_link/collision[0]"
+  std::string frame;         // model frame (a link or an extra frame) it is attached to
+  Transform placement;       // geometry frame in that frame
+  GeometryKind kind = GeometryKind::Sphere;
+  double radius = 0.0;       // sphere, capsule, cylinder [m]
+  double length = 0.0;       // capsule (between the end spheres' centres), cylinder: along z [m]
+  Vec3 size = Vec3::Zero();  // box: edge lengths along x, y, z [m]
+  std::vector<Vec3> vertices;  // convex: the hull's vertices, geometry frame (4 or more, not all on one plane)
+  ContactParams params;      // per slot
+};
+
+struct Geometry {
+  GeometrySpec spec;
+  int body = -1;
+  Transform in_body;         // geometry frame in the body frame
+  Vec3 bound_center = Vec3::Zero();  // bounding sphere, geometry frame (the broad phase)
+  double bound_radius = 0.0;
+  int first_point = 0;       // its first slot in the flat point array (after the soles' points)
+  int npoints = 0;
+};
+
+// One slot's contact in the last evaluation (status Lifted: not touching; the
+// other fields then zero).
+struct GeometryContact {
+  Vec3 point = Vec3::Zero();   // contact point on the ground surface, world
+  Vec3 normal = Vec3::Zero();  // the ground's normal (out of the ground), world
+  Vec3 force = Vec3::Zero();   // ground -> body, world
+  double depth = 0.0;          // penetration along the normal [m]
+  PointContact status = PointContact::Lifted;
+};
+
 // Validated sole geometry, resolved against a model.
 struct Sole {
   SoleSpec spec;
@@ -83,11 +133,15 @@ struct SoleWrench {
 
 class ContactModel {
  public:
-  // Throws ModelError naming the sole and the bad field or unknown frame.
-  ContactModel(const Model& model, const std::vector<SoleSpec>& soles);
+  // Throws ModelError naming the sole or geometry and the bad field or unknown frame.
+  ContactModel(const Model& model, const std::vector<SoleSpec>& soles, const std::vector<GeometrySpec>& geometries = {});
 
+  // The soles' contact points; the geometries' slots follow them in the flat
+  // point array (numPoints() + numGeometryPoints() in all).
   int numPoints() const { return npoints_; }
+  int numGeometryPoints() const { return ngeom_points_; }
   const std::vector<Sole>& soles() const { return soles_; }
+  const std::vector<Geometry>& geometries() const { return geometries_; }
 
   // Computes contact forces from the kinematics in data (forwardKinematics with v
   // must have run) and the ground at time t. Writes one world wrench per body into
@@ -97,12 +151,22 @@ class ContactModel {
                std::vector<ContactPointState>& points, bool update_anchors, std::vector<Force>& fext,
                std::vector<SoleWrench>& out) const;
 
+  // The geometries' contact forces, added to fext (after compute()), one
+  // GeometryContact per slot into out (numGeometryPoints()). points is the
+  // whole flat array (the slots from numPoints() on); with update_anchors the
+  // slots' elongations and statuses advance by the step dt. Allocation-free.
+  void computeGeometry(const Model& model, const Data& data, const Ground& ground, double t, double dt,
+                       std::vector<ContactPointState>& points, bool update_anchors, std::vector<Force>& fext,
+                       std::vector<GeometryContact>& out) const;
+
   // k_e of sole s about its x (roll) and y (pitch) axes, all points in contact.
   Vec3 effectiveStiffness(int s) const;
 
  private:
   std::vector<Sole> soles_;
+  std::vector<Geometry> geometries_;
   int npoints_ = 0;
+  int ngeom_points_ = 0;
 };
 
 }  // namespace fulcrum::sim

@@ -117,9 +117,12 @@ class World {
   };
 
   // Throws ModelError (bad sole/actuator spec naming the item) or std::invalid_argument.
+  // `geometries`: collision geometry on the bodies (contact.h), touching the
+  // ground beside the soles; their slots follow the soles' points in
+  // SimState::contact.
   World(Model model, std::shared_ptr<const Ground> ground, std::vector<SoleSpec> soles,
         std::vector<ActuatorSpec> actuators, WorldConfig config,
-        std::vector<std::string> sensor_frames = {});
+        std::vector<std::string> sensor_frames = {}, std::vector<GeometrySpec> geometries = {});
 
   const Model& model() const { return model_; }
   const WorldConfig& config() const { return config_; }
@@ -187,6 +190,9 @@ class World {
   const SimState& state() const { return state_; }
   const SensorReadings& sensors() const { return state_.sensors; }
   const std::vector<SoleWrench>& soleWrenches() const { return wrenches_; }
+  // Per geometry slot (contact().geometries()' slots in order), its contact in
+  // the last evaluation.
+  const std::vector<GeometryContact>& geometryContacts() const { return geom_contacts_; }
   const VecX& jointTorques() const { return tau_; }   // last applied [nv]
   const Data& data() const { return data_; }          // kinematics of the last evaluation
 
@@ -269,6 +275,7 @@ class World {
 
   SimState state_;
   std::vector<SoleWrench> wrenches_;
+  std::vector<GeometryContact> geom_contacts_;
   std::vector<Force> fext_, fuser_;
   VecX tau_;
   // RK4 / integration scratch.
