@@ -55,6 +55,7 @@ endforeach()
 # Simulation: sole contact and the World (docs/contact.md), servo actuators (docs/simulation.md).
 fulcrum_add_test(test_sim_contact sim_contact_test.cpp)
 fulcrum_add_test(test_sim_geometry sim_geometry_test.cpp)
+fulcrum_add_test(test_collision_scenario collision_scenario_test.cpp)
 fulcrum_add_test(test_sim_actuator sim_actuator_test.cpp)
 
 # Control: transfer functions and the torque-loop analysis.

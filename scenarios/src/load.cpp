@@ -128,12 +128,13 @@ Transform pose(const Ctx& c, const YAML::Node& n, const std::string& key) {
 void parseRobot(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   const std::string key = "robot";
   if (!n) c.fail(key, "missing (robot: {urdf: PATH})");
-  checkKeys(c, n, key, {"urdf", "floating"});
+  checkKeys(c, n, key, {"urdf", "floating", "collisions"});
   const std::string urdf = text(c, n, "urdf", key, "");
   if (urdf.empty()) c.fail("robot.urdf", "missing (the URDF file, relative to the scenario file)", n);
   const std::filesystem::path p(urdf);
   s.model_path = p.is_absolute() ? urdf : (std::filesystem::path(s.base_dir) / p).lexically_normal().string();
   s.floating = boolean(c, n, "floating", key, true);
+  s.collisions = boolean(c, n, "collisions", key, false);
 }
 
 void parsePhysics(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
@@ -245,10 +246,47 @@ void parseGround(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   }
 }
 
+}  // namespace
+
+sim::ContactParams defaultGeometryParams() { return sim::ContactParams{}; }
+
+namespace {
+
+// A compliant contact's parameters in mapping m (key k), the missing ones from `base`.
+sim::ContactParams contactParams(const Ctx& c, const YAML::Node& m, const std::string& k, sim::ContactParams p) {
+  p.stiffness = positive(c, m, "stiffness", k, p.stiffness);
+  p.damping = nonNegative(c, m, "damping", k, p.damping);
+  p.tangential_stiffness = positive(c, m, "tangential_stiffness", k, p.tangential_stiffness);
+  p.tangential_damping = nonNegative(c, m, "tangential_damping", k, p.tangential_damping);
+  p.friction = nonNegative(c, m, "friction", k, p.friction);
+  return p;
+}
+
+// contact.geometry: {stiffness, ..., links: {LINK: {stiffness, ...}}} (robot.collisions).
+void parseGeometryParams(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
+  const std::string key = "contact.geometry";
+  if (!n) return;
+  if (!n.IsMap()) c.fail(key, "expected a mapping of contact parameters, got " + kindName(n), n);
+  checkKeys(c, n, key, {"stiffness", "damping", "tangential_stiffness", "tangential_damping", "friction", "links"});
+  s.geometry_params = contactParams(c, n, key, s.geometry_params);
+  const YAML::Node links = n["links"];
+  if (!links) return;
+  if (!links.IsMap()) c.fail(key + ".links", "expected a mapping of link names to contact parameters, got " + kindName(links), links);
+  for (const auto& kv : links) {
+    const std::string link = kv.first.Scalar(), k = key + ".links." + link;
+    if (!kv.second.IsMap()) c.fail(k, "expected a mapping of contact parameters, got " + kindName(kv.second), kv.second);
+    checkKeys(c, kv.second, k, {"stiffness", "damping", "tangential_stiffness", "tangential_damping", "friction"});
+    s.geometry_link_params.emplace_back(link, contactParams(c, kv.second, k, s.geometry_params));
+  }
+  std::sort(s.geometry_link_params.begin(), s.geometry_link_params.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
 void parseContact(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
   const std::string key = "contact";
   if (!n) return;
-  checkKeys(c, n, key, {"soles"});
+  checkKeys(c, n, key, {"soles", "geometry"});
+  parseGeometryParams(c, n["geometry"], s);
   const YAML::Node soles = n["soles"];
   if (!soles) return;
   if (!soles.IsSequence()) c.fail("contact.soles", "expected a list of soles, got " + kindName(soles), soles);
@@ -279,11 +317,7 @@ void parseContact(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
       sp.nx = v[0];
       sp.ny = v[1];
     }
-    sp.params.stiffness = positive(c, m, "stiffness", k, sp.params.stiffness);
-    sp.params.damping = nonNegative(c, m, "damping", k, sp.params.damping);
-    sp.params.tangential_stiffness = positive(c, m, "tangential_stiffness", k, sp.params.tangential_stiffness);
-    sp.params.tangential_damping = nonNegative(c, m, "tangential_damping", k, sp.params.tangential_damping);
-    sp.params.friction = nonNegative(c, m, "friction", k, sp.params.friction);
+    sp.params = contactParams(c, m, k, sp.params);
     s.soles.push_back(sp);
     s.sensor_frames.push_back(text(c, m, "sensor_frame", k, ""));
   }

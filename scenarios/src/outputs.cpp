@@ -406,7 +406,10 @@ class Sticks : public RunObserver {
 // The metrics, the fall criteria and the run hash (docs/scenarios.md, "Metrics").
 class Metrics : public RunObserver {
  public:
-  explicit Metrics(const TickKinematics& kin) : kin_(kin) {}
+  // `r`: the run's collision geometry (max_penetration_m, links_touched).
+  Metrics(const TickKinematics& kin, const Runner& r) : kin_(kin), touched_(r.world().contact().geometries().size(), false) {
+    for (const sim::Geometry& g : r.world().contact().geometries()) geometry_links_.push_back(g.spec.frame);
+  }
   void onStart(const Runner& r) override {
     bal_ = r.controller().balance();
     if (bal_)
@@ -438,6 +441,19 @@ class Metrics : public RunObserver {
       if (wr[s].points_in_contact > 0) all_off = false;
     }
     if (lifted && window) ++lift_steps;
+    // Per physics step: collision geometry (robot.collisions).
+    if (!touched_.empty()) {
+      const auto& gs = w.contact().geometries();
+      const auto& gc = w.geometryContacts();
+      const int first = w.contact().numPoints();
+      for (std::size_t g = 0; g < gs.size(); ++g)
+        for (int k = 0; k < gs[g].npoints; ++k) {
+          const sim::GeometryContact& c = gc[static_cast<std::size_t>(gs[g].first_point - first + k)];
+          if (c.status == sim::PointContact::Lifted) continue;
+          touched_[g] = true;
+          max_penetration_ = std::max(max_penetration_, c.depth);
+        }
+    }
     airborne = all_off ? airborne + dt : 0.0;
     if (!fell && airborne > r.spec().fell.max_airborne_s + 0.5 * dt) fall("airborne", w.state().t);
 
@@ -488,15 +504,37 @@ class Metrics : public RunObserver {
     m["angular_momentum_rms"] = numOrNull(std::sqrt(L2 / std::max(1L, window_ticks)), window_ticks > 0);
     // Where the metrics stop (metrics.max_lean_deg): null when they cover the whole run.
     m["window_end_s"] = window_end >= 0.0 ? nlohmann::ordered_json(window_end) : nullptr;
+    // Collision geometry: null without it.
+    m["max_penetration_m"] = numOrNull(max_penetration_, !touched_.empty());
+    m["links_touched"] = nullptr;
+    if (!touched_.empty()) {
+      nlohmann::ordered_json links = nlohmann::ordered_json::array();
+      for (std::size_t g = 0; g < touched_.size(); ++g) {
+        const std::string& link = geometry_links_[g];
+        if (touched_[g] && std::find(links.begin(), links.end(), link) == links.end()) links.push_back(link);
+      }
+      m["links_touched"] = links;
+    }
     return m;
   }
 
   // The accumulators as checkpoint words (io::Checkpoint::run_state, docs/logs.md):
   // a resumed run continues them, so its summary is the uninterrupted run's.
   // The layout tag, then every accumulator in forEachAccumulator's order.
+  // With collision geometry, then the deepest penetration and the touched
+  // geometries as bits (64 a word); without it nothing more, so a run without
+  // collision geometry saves the words it always did.
   std::vector<std::uint64_t> save() const {
     std::vector<std::uint64_t> w{kRunStateTag};
     forEachAccumulator(*this, [&](const auto& x) { w.push_back(toWord(x)); });
+    if (!touched_.empty()) {
+      w.push_back(toWord(max_penetration_));
+      for (std::size_t g = 0; g < touched_.size(); g += 64) {
+        std::uint64_t bits = 0;
+        for (std::size_t b = 0; b < 64 && g + b < touched_.size(); ++b) bits |= std::uint64_t{touched_[g + b]} << b;
+        w.push_back(bits);
+      }
+    }
     return w;
   }
   // Continues from saved words; throws ScenarioError (source: the checkpoint) when they are not save()'s.
@@ -512,6 +550,11 @@ class Metrics : public RunObserver {
       ++k;
     });
     if (fell != !fell_reason.empty()) bad("has a fall without a reason or a reason without a fall");
+    if (!touched_.empty()) {
+      fromWord(w[k++], max_penetration_);
+      for (std::size_t g = 0; g < touched_.size(); g += 64, ++k)
+        for (std::size_t b = 0; b < 64 && g + b < touched_.size(); ++b) touched_[g + b] = (w[k] >> b) & 1u;
+    }
   }
 
   static constexpr std::uint64_t kRunStateTag = 0x314D5452554E5246ULL;  // "FRNURTM1": the layout of save()
@@ -573,6 +616,9 @@ class Metrics : public RunObserver {
     fell_time = t;
   }
   const TickKinematics& kin_;
+  std::vector<bool> touched_;        // per collision geometry: it touched the ground
+  double max_penetration_ = 0.0;     // the deepest slot of any geometry, over the run
+  std::vector<std::string> geometry_links_;  // per geometry its link
   const control::BalanceController* bal_ = nullptr;
   std::vector<std::array<bool, 2>> axis_on_;
   double err2 = 0.0, des2 = 0.0, zmp_max = 0.0, com_max = 0.0, min_base = 1e300, L2 = 0.0, airborne = 0.0;
@@ -622,7 +668,7 @@ struct RunOutputs::Impl {
       : kin(r),
         csv(r, kin, csv_dir.empty() ? "" : (std::filesystem::path(csv_dir) / "signals.csv").string()),
         sticks(r, kin, csv_dir.empty() ? "" : (std::filesystem::path(csv_dir) / "sticks.csv").string()),
-        metrics(kin) {
+        metrics(kin, r) {
     // Without a folder (a sweep's variant) there are no CSV files: the
     // observers only read the runner, so the metrics are the same.
     if (!csv_dir.empty()) observers = {&kin, &sticks, &csv, &metrics};
@@ -693,7 +739,8 @@ const std::vector<std::string>& headlineKeys(MetricsKind kind) {
 const std::vector<std::string>& metricKeys() {
   static const std::vector<std::string> keys = {"torque_rms_error",   "torque_rms_desired", "foot_lift_time_s",
                                                 "zmp_max_offset_m",   "com_max_offset_m",   "com_inside_support",
-                                                "min_base_height_m",  "angular_momentum_rms", "window_end_s"};
+                                                "min_base_height_m",  "angular_momentum_rms", "window_end_s",
+                                                "max_penetration_m",  "links_touched"};
   return keys;
 }
 

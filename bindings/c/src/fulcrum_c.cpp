@@ -188,6 +188,16 @@ bool badSole(const char* where, const fulcrum_sim* s, int k) {
   return false;
 }
 
+bool badGeometry(const char* where, const fulcrum_sim* s, int g) {
+  if (checkSim(where, s)) return true;
+  const int n = static_cast<int>(worldOf(s).contact().geometries().size());
+  if (g < 0 || g >= n) {
+    fail(where, "geometry index " + std::to_string(g) + " out of range [0, " + std::to_string(n) + ")");
+    return true;
+  }
+  return false;
+}
+
 int step2(fulcrum_sim* s, const char* where) {
   if (s->runner->step2() != fulcrum::sim::StepStatus::Ok) return diverged(where, s->runner->lastError());
   return FULCRUM_OK;
@@ -726,6 +736,41 @@ int fulcrum_sim_sole_wrench(const fulcrum_sim* s, int k, double wrench_world[6],
     if (normal_force) *normal_force = w.normal_force;
     if (status) *status = static_cast<int>(w.status);
     if (points_in_contact) *points_in_contact = w.points_in_contact;
+    return FULCRUM_OK;
+  });
+}
+
+int fulcrum_sim_num_geometries(const fulcrum_sim* s) {
+  if (checkSim("fulcrum_sim_num_geometries", s)) return -1;
+  return static_cast<int>(worldOf(s).contact().geometries().size());
+}
+
+const char* fulcrum_sim_geometry_name(const fulcrum_sim* s, int g) {
+  return guard<const char*>("fulcrum_sim_geometry_name", nullptr, [&]() -> const char* {
+    if (badGeometry("fulcrum_sim_geometry_name", s, g)) return nullptr;
+    return worldOf(s).contact().geometries()[static_cast<std::size_t>(g)].spec.name.c_str();
+  });
+}
+
+int fulcrum_sim_geometry_contact(const fulcrum_sim* s, int g, int* touching_slots, double* depth, double force_world[3]) {
+  return guard<int>("fulcrum_sim_geometry_contact", FULCRUM_ERROR, [&]() -> int {
+    if (badGeometry("fulcrum_sim_geometry_contact", s, g)) return FULCRUM_ERROR;
+    const fulcrum::sim::World& w = worldOf(s);
+    const fulcrum::sim::Geometry& geo = w.contact().geometries()[static_cast<std::size_t>(g)];
+    int n = 0;
+    double d = 0.0;
+    fulcrum::Vec3 f = fulcrum::Vec3::Zero();
+    for (int k = 0; k < geo.npoints; ++k) {
+      const fulcrum::sim::GeometryContact& c =
+          w.geometryContacts()[static_cast<std::size_t>(geo.first_point - w.contact().numPoints() + k)];
+      if (c.status == fulcrum::sim::PointContact::Lifted) continue;
+      ++n;
+      d = std::max(d, c.depth);
+      f += c.force;
+    }
+    if (touching_slots) *touching_slots = n;
+    if (depth) *depth = d;
+    if (force_world) put(force_world, f);
     return FULCRUM_OK;
   });
 }

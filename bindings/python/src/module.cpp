@@ -625,6 +625,32 @@ void bindSimulation(py::module_& m) {
                                return out;
                              }),
                              "Ground-to-foot wrench per sole (world, about the origin), of the last evaluation.")
+      .def_property_readonly("contacts",
+                             locked([](Simulation& s) {
+                               const sim::World& w = s.world();
+                               const int first = w.contact().numPoints();
+                               py::list out;
+                               for (const sim::Geometry& g : w.contact().geometries())
+                                 for (int k = 0; k < g.npoints; ++k) {
+                                   const sim::GeometryContact& c =
+                                       w.geometryContacts()[static_cast<std::size_t>(g.first_point - first + k)];
+                                   if (c.status == sim::PointContact::Lifted) continue;
+                                   py::dict d;
+                                   d["geometry"] = g.spec.name;
+                                   d["link"] = g.spec.frame;
+                                   d["slot"] = k;
+                                   d["point"] = vectorOut(c.point);
+                                   d["normal"] = vectorOut(c.normal);
+                                   d["force"] = vectorOut(c.force);
+                                   d["depth"] = c.depth;
+                                   d["status"] = sim::pointContactName(c.status);
+                                   out.append(d);
+                                 }
+                               return out;
+                             }),
+                             "The collision geometry's contacts with the ground of the last evaluation (robot.collisions: "
+                             "true), one dict per touching slot: geometry, link, slot, point, normal, force (ground -> "
+                             "body, world), depth [m], status ('touching' or 'sliding').")
       .def_property_readonly("state_size", locked([](Simulation& s) { return s.world().stateSize(); }))
       .def("get_state", &Simulation::getState, "The whole state as one flat array (World::getState).")
       .def("set_state", &Simulation::setState, py::arg("state"), "Restores a get_state() array (validated).");

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -264,6 +265,14 @@ LogLayout LogLayout::forWorld(const World& w, const std::vector<int>& ext_bodies
     if (ext_bodies[e] < 0 || ext_bodies[e] >= m.nb) throw std::invalid_argument("log layout: external body out of range");
     for (const char* c : {"tx", "ty", "tz", "fx", "fy", "fz"}) add("ext." + ext_names[e] + "." + c);
   }
+  // Collision geometry: per geometry its touching slots, deepest penetration
+  // and total force from the ground (world axes).
+  for (const Geometry& g : w.contact().geometries()) {
+    const std::string n = "geom." + g.spec.name + ".";
+    add(n + "points", FieldType::U64);
+    add(n + "depth");
+    for (const char* c : {"fx", "fy", "fz"}) add(n + c);
+  }
   add("hash", FieldType::U64, "state hash");
   L.ext_count_ = ext_bodies.size();
   if (L.size() != fieldCount(w, ext_bodies.size())) throw std::logic_error("log layout: fieldCount disagrees with forWorld");
@@ -274,7 +283,7 @@ std::size_t LogLayout::fieldCount(const World& w, std::size_t ext_bodies) {
   const Model& m = w.model();
   const std::size_t per_sole = 7 + 5 + 3;  // ft.*, zmp.* (x, y, wx, wy, wz), zmp valid, contact points, sliding
   return 2 + m.nq + m.nv + 1 + 2 * m.njoints + (m.floating ? 7 : 0) + per_sole * w.contact().soles().size() +
-         2 * w.actuators().size() + m.njoints + 6 * ext_bodies + 1;
+         2 * w.actuators().size() + m.njoints + 6 * ext_bodies + 5 * w.contact().geometries().size() + 1;
 }
 
 void LogLayout::add(LogField f) {
@@ -419,6 +428,22 @@ void LogLayout::fill(const World& w, const std::vector<Force>& ext, unsigned cha
   for (int j = 0; j < m.njoints; ++j) store(p, tau[m.jointV(j)]);
   for (std::size_t e = 0; e < ext_count_; ++e)
     for (int c = 0; c < 6; ++c) store(p, e < ext.size() ? ext[e].m[c] : 0.0);
+  const std::vector<GeometryContact>& gc = w.geometryContacts();
+  for (const Geometry& g : w.contact().geometries()) {
+    std::int64_t touching = 0;
+    double depth = 0.0;
+    Vec3 f = Vec3::Zero();
+    for (int k = 0; k < g.npoints; ++k) {
+      const GeometryContact& c = gc[static_cast<std::size_t>(g.first_point - w.contact().numPoints() + k)];
+      if (c.status == PointContact::Lifted) continue;
+      ++touching;
+      depth = std::max(depth, c.depth);
+      f += c.force;
+    }
+    storeInt(p, touching);
+    store(p, depth);
+    for (int c = 0; c < 3; ++c) store(p, f[c]);
+  }
   std::memcpy(p, &state_hash, 8);
 }
 

@@ -231,6 +231,15 @@ FULCRUM_C_API int fulcrum_sim_encoders(const fulcrum_sim* s, double* q, double* 
  * force; FULCRUM_CONTACT_* status; points in contact. Any output may be NULL. */
 FULCRUM_C_API int fulcrum_sim_sole_wrench(const fulcrum_sim* s, int k, double wrench_world[6], double cop_world[3],
                             double* normal_force, int* status, int* points_in_contact);
+/* Collision geometry (robot.collisions: true; docs/contact.md): the number of
+ * geometries (-1 on a NULL sim), geometry g's name ("LINK/collision[i]"; NULL
+ * when out of range), and its contact with the ground in the last evaluation:
+ * *touching_slots, the deepest *depth [m], the ground's total force_world[3] on
+ * it. Any output may be NULL. */
+FULCRUM_C_API int fulcrum_sim_num_geometries(const fulcrum_sim* s);
+FULCRUM_C_API const char* fulcrum_sim_geometry_name(const fulcrum_sim* s, int g);
+FULCRUM_C_API int fulcrum_sim_geometry_contact(const fulcrum_sim* s, int g, int* touching_slots, double* depth,
+                                               double force_world[3]);
 
 #ifdef __cplusplus
 }  /* extern "C" */

@@ -153,6 +153,9 @@ struct InputFiles {
 bool readInputFile(const InputFiles* files, const std::string& path, const std::string& what, std::string& bytes,
                    std::string& error);
 
+// contact.geometry's defaults (docs/contact.md, "Collision geometry").
+sim::ContactParams defaultGeometryParams();
+
 struct ScenarioSpec {
   std::string path;                  // the file (absolute; "" when parsed from text)
   std::string source;                // name used in messages (the file name)
@@ -164,6 +167,12 @@ struct ScenarioSpec {
   std::string model_path;            // the URDF, resolved against base_dir
   std::shared_ptr<const InputFiles> files;  // in-memory inputs, looked up first (null: the filesystem only)
   bool floating = true;
+  // robot.collisions: the URDF's <collision> geometry touches the ground
+  // (docs/contact.md, "Collision geometry"), with contact.geometry's parameters
+  // (per slot), per link where contact.geometry.links names it.
+  bool collisions = false;
+  sim::ContactParams geometry_params = defaultGeometryParams();
+  std::vector<std::pair<std::string, sim::ContactParams>> geometry_link_params;  // sorted by link name
   // How the URDF's inertias are treated (docs/conventions.md, "Inertia
   // policy"); set by the CLI's --strict-inertia etc., recorded in the log header.
   InertiaPolicy inertia_policy;
