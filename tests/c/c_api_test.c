@@ -870,6 +870,34 @@ static void testSlidingSole(void) {
   fulcrum_sim_free(s);
 }
 
+/* Collision geometry (robot.collisions): the ball dropped onto the floor
+ * rests on its one sphere at the static sink m g / k; the geometry is named
+ * "LINK/collision[i]"; out-of-range indices are refused. */
+static void testCollisionGeometry(void) {
+  char err[512];
+  fulcrum_sim* s = fulcrum_sim_load(FULCRUM_SOURCE_DIR "/tests/data/collision/ball_drop.yaml", err, sizeof err);
+  CHECK(s != NULL);
+  if (!s) {
+    fprintf(stderr, "load: %s\n", err);
+    return;
+  }
+  CHECK(fulcrum_sim_num_geometries(s) == 1);
+  CHECK(fulcrum_sim_geometry_name(s, 0) != NULL && strcmp(fulcrum_sim_geometry_name(s, 0), "ball/collision[0]") == 0);
+  CHECK(fulcrum_sim_geometry_name(s, 1) == NULL);
+  CHECK(strstr(fulcrum_last_error(), "geometry index 1 out of range [0, 1)") != NULL);
+  CHECK(fulcrum_sim_step(s, fulcrum_sim_planned_steps(s)) == 0);
+  int touching = -1;
+  double depth = 0.0, f[3] = {0, 0, 0};
+  CHECK(fulcrum_sim_geometry_contact(s, 0, &touching, &depth, f) == 0);
+  CHECK(touching == 1);
+  CHECK_NEAR(depth, 9.81 / 1.0e5, 1e-9);
+  CHECK_NEAR(f[2], 9.81, 1e-6);
+  CHECK_NEAR(f[0], 0.0, 1e-9);
+  CHECK(fulcrum_sim_geometry_contact(s, -1, NULL, NULL, NULL) != 0);
+  CHECK(fulcrum_sim_num_geometries(NULL) == -1);
+  fulcrum_sim_free(s);
+}
+
 /* The C API in a host that switched to a comma-decimal locale
  * (setlocale(LC_ALL, "de_DE.UTF-8")): the scenario loads and runs to the same
  * state hash as under "C". Returns 77 (ctest: skipped) when the locale is not
@@ -1022,6 +1050,7 @@ int main(int argc, char** argv) {
   testSimNullHandles();
   testContactStatusNames();
   testSlidingSole();
+  testCollisionGeometry();
   printf("%d checks, %d failed\n", g_checks, g_failures);
   return g_failures == 0 ? 0 : 1;
 }

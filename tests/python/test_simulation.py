@@ -305,3 +305,19 @@ def test_a_simulations_model_refuses_gravity():
     del s
     with pytest.raises(fulcrum.Error, match="read-only"):
         m.gravity = [0.0, 0.0, -1.62]
+
+
+def test_collision_geometry_contacts():
+    """robot.collisions: the ball dropped from 10 cm rests on its sphere at the
+    static sink m g / k (tests/data/collision/ball_drop.yaml), as the C API reports it."""
+    s = fulcrum.Simulation(str(SOURCE_DIR / "tests" / "data" / "collision" / "ball_drop.yaml"))
+    assert s.contacts == []  # in the air
+    s.step(s.planned_steps)
+    c = s.contacts
+    assert len(c) == 1
+    assert c[0]["geometry"] == "ball/collision[0]" and c[0]["link"] == "ball" and c[0]["slot"] == 0
+    assert c[0]["status"] == "touching"
+    assert c[0]["depth"] == pytest.approx(9.81 / 1.0e5, rel=1e-6)
+    assert c[0]["force"][2] == pytest.approx(9.81, rel=1e-7)
+    assert c[0]["point"][2] == pytest.approx(0.0, abs=1e-15)
+    assert list(c[0]["normal"]) == [0.0, 0.0, 1.0]
