@@ -123,14 +123,8 @@ Fall fall(const ScenarioSpec& spec) {
     }
     f.min_base_z = std::min(f.min_base_z, r.world().state().q[2]);
   }
-  const auto& gc = r.world().geometryContacts();
-  for (const sim::Geometry& g : r.world().contact().geometries()) {
-    bool touching = false;
-    for (int k = 0; k < g.npoints; ++k)
-      touching = touching || gc[static_cast<std::size_t>(g.first_point - r.world().contact().numPoints() + k)].status !=
-                                 sim::PointContact::Lifted;
-    f.touching_geometries += touching;
-  }
+  for (std::size_t g = 0; g < r.world().contact().geometries().size(); ++g)
+    f.touching_geometries += r.world().geometryTouch(static_cast<int>(g)).slots > 0;
   return f;
 }
 

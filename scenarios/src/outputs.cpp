@@ -442,17 +442,11 @@ class Metrics : public RunObserver {
     }
     if (lifted && window) ++lift_steps;
     // Per physics step: collision geometry (robot.collisions).
-    if (!touched_.empty()) {
-      const auto& gs = w.contact().geometries();
-      const auto& gc = w.geometryContacts();
-      const int first = w.contact().numPoints();
-      for (std::size_t g = 0; g < gs.size(); ++g)
-        for (int k = 0; k < gs[g].npoints; ++k) {
-          const sim::GeometryContact& c = gc[static_cast<std::size_t>(gs[g].first_point - first + k)];
-          if (c.status == sim::PointContact::Lifted) continue;
-          touched_[g] = true;
-          max_penetration_ = std::max(max_penetration_, c.depth);
-        }
+    for (std::size_t g = 0; g < touched_.size(); ++g) {
+      const sim::World::GeometryTouch t = w.geometryTouch(static_cast<int>(g));
+      if (t.slots == 0) continue;
+      touched_[g] = true;
+      max_penetration_ = std::max(max_penetration_, t.depth);
     }
     airborne = all_off ? airborne + dt : 0.0;
     if (!fell && airborne > r.spec().fell.max_airborne_s + 0.5 * dt) fall("airborne", w.state().t);

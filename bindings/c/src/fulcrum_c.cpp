@@ -755,22 +755,10 @@ const char* fulcrum_sim_geometry_name(const fulcrum_sim* s, int g) {
 int fulcrum_sim_geometry_contact(const fulcrum_sim* s, int g, int* touching_slots, double* depth, double force_world[3]) {
   return guard<int>("fulcrum_sim_geometry_contact", FULCRUM_ERROR, [&]() -> int {
     if (badGeometry("fulcrum_sim_geometry_contact", s, g)) return FULCRUM_ERROR;
-    const fulcrum::sim::World& w = worldOf(s);
-    const fulcrum::sim::Geometry& geo = w.contact().geometries()[static_cast<std::size_t>(g)];
-    int n = 0;
-    double d = 0.0;
-    fulcrum::Vec3 f = fulcrum::Vec3::Zero();
-    for (int k = 0; k < geo.npoints; ++k) {
-      const fulcrum::sim::GeometryContact& c =
-          w.geometryContacts()[static_cast<std::size_t>(geo.first_point - w.contact().numPoints() + k)];
-      if (c.status == fulcrum::sim::PointContact::Lifted) continue;
-      ++n;
-      d = std::max(d, c.depth);
-      f += c.force;
-    }
-    if (touching_slots) *touching_slots = n;
-    if (depth) *depth = d;
-    if (force_world) put(force_world, f);
+    const fulcrum::sim::World::GeometryTouch t = worldOf(s).geometryTouch(g);
+    if (touching_slots) *touching_slots = t.slots;
+    if (depth) *depth = t.depth;
+    if (force_world) put(force_world, t.force);
     return FULCRUM_OK;
   });
 }

@@ -428,21 +428,11 @@ void LogLayout::fill(const World& w, const std::vector<Force>& ext, unsigned cha
   for (int j = 0; j < m.njoints; ++j) store(p, tau[m.jointV(j)]);
   for (std::size_t e = 0; e < ext_count_; ++e)
     for (int c = 0; c < 6; ++c) store(p, e < ext.size() ? ext[e].m[c] : 0.0);
-  const std::vector<GeometryContact>& gc = w.geometryContacts();
-  for (const Geometry& g : w.contact().geometries()) {
-    std::int64_t touching = 0;
-    double depth = 0.0;
-    Vec3 f = Vec3::Zero();
-    for (int k = 0; k < g.npoints; ++k) {
-      const GeometryContact& c = gc[static_cast<std::size_t>(g.first_point - w.contact().numPoints() + k)];
-      if (c.status == PointContact::Lifted) continue;
-      ++touching;
-      depth = std::max(depth, c.depth);
-      f += c.force;
-    }
-    storeInt(p, touching);
-    store(p, depth);
-    for (int c = 0; c < 3; ++c) store(p, f[c]);
+  for (std::size_t g = 0; g < w.contact().geometries().size(); ++g) {
+    const World::GeometryTouch t = w.geometryTouch(static_cast<int>(g));
+    storeInt(p, t.slots);
+    store(p, t.depth);
+    for (int c = 0; c < 3; ++c) store(p, t.force[c]);
   }
   std::memcpy(p, &state_hash, 8);
 }

@@ -1,5 +1,6 @@
 #include "fulcrum/sim/world.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -723,6 +724,19 @@ std::uint64_t World::stateHash() const {
     h = fnv1a(buf, sizeof(double) * n, h);
   }
   return h;
+}
+
+World::GeometryTouch World::geometryTouch(int g) const {
+  GeometryTouch t;
+  const Geometry& geo = contact_.geometries()[static_cast<std::size_t>(g)];
+  for (int k = 0; k < geo.npoints; ++k) {
+    const GeometryContact& c = geom_contacts_[static_cast<std::size_t>(geo.first_point - contact_.numPoints() + k)];
+    if (c.status == PointContact::Lifted) continue;
+    ++t.slots;
+    t.depth = std::max(t.depth, c.depth);
+    t.force += c.force;
+  }
+  return t;
 }
 
 }  // namespace fulcrum::sim

@@ -193,6 +193,14 @@ class World {
   // Per geometry slot (contact().geometries()' slots in order), its contact in
   // the last evaluation.
   const std::vector<GeometryContact>& geometryContacts() const { return geom_contacts_; }
+  // Geometry g's contact in the last evaluation: its touching slots, deepest
+  // penetration and the ground's total force on it (world).
+  struct GeometryTouch {
+    int slots = 0;
+    double depth = 0.0;
+    Vec3 force = Vec3::Zero();
+  };
+  GeometryTouch geometryTouch(int g) const;
   const VecX& jointTorques() const { return tau_; }   // last applied [nv]
   const Data& data() const { return data_; }          // kinematics of the last evaluation
 
