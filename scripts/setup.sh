@@ -17,8 +17,11 @@ DEMO_PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev liburdfdom-dev libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   python3-matplotlib
-  # fulcrum view's meshes (STL, OBJ, COLLADA): libfulcrum_view reads them with assimp.
+  # URDF meshes (STL, OBJ, COLLADA): libfulcrum_robots reads them with assimp
+  # (fulcrum view's page, the collision hulls).
   libassimp-dev
+  # The collision meshes' convex hulls (libfulcrum_scenario, collisions.h).
+  libqhull-dev
 )
 PACKAGES=(
   "${DEMO_PACKAGES[@]}"
@@ -32,7 +35,7 @@ PACKAGES=(
   python3-distributed python3-dask
   # The fuzz targets (libFuzzer) and sanitizer builds (scripts/fuzz.sh, sanitize.sh).
   clang libclang-rt-14-dev llvm
-  libmujoco-dev libqhull-dev
+  libmujoco-dev
   # Peer engines for bench/peers (docs/peers.md); each is optional at configure time.
   libdart-dev libdart-utils-urdf-dev libbullet-dev libbullet-extras-dev
   libsimbody-dev liborocos-kdl-dev libkdl-parser-dev libode-dev

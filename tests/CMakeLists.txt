@@ -167,6 +167,9 @@ endif()
 # The page library (fulcrum::view): meshes read by assimp (a COLLADA file the
 # test writes), the shared G1 and H1 pages with every mesh within their size,
 # signals.csv and summary.json checked against the log.
+# The URDF's collision geometry (scenario::loadCollisionGeometry): a URDF and
+# meshes written in the test's temp folder; the shared G1 and H1 when present.
+fulcrum_add_test(test_collisions scenario_collisions_test.cpp PREFIX "collisions.")
 fulcrum_add_test(test_view view_page_test.cpp LIBS fulcrum::view nlohmann_json::nlohmann_json PREFIX "view.")
 target_compile_definitions(test_view PRIVATE FULCRUM_VIEWER_SOURCE="${PROJECT_SOURCE_DIR}/viewer")
 

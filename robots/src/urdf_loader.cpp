@@ -263,6 +263,39 @@ UrdfResult loadUrdfString(const std::string& xml, const std::string& src, const 
   return out;
 }
 
+namespace {
+
+// The shape of a <visual> or <collision> geometry as written (origin left
+// identity); false for a kind urdfdom has no type for.
+bool shapeOf(const urdf::Geometry& g, VisualShape& v) {
+  switch (g.type) {
+    case urdf::Geometry::BOX:
+      v.kind = VisualShape::Kind::Box;
+      v.size = toVec(static_cast<const urdf::Box&>(g).dim);
+      return true;
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      v.kind = VisualShape::Kind::Cylinder;
+      v.size = Vec3(c.radius, c.length, 0.0);
+      return true;
+    }
+    case urdf::Geometry::SPHERE:
+      v.kind = VisualShape::Kind::Sphere;
+      v.size = Vec3(static_cast<const urdf::Sphere&>(g).radius, 0.0, 0.0);
+      return true;
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      v.kind = VisualShape::Kind::Mesh;
+      v.mesh_filename = m.filename;
+      v.mesh_scale = toVec(m.scale);
+      return true;
+    }
+    default: return false;
+  }
+}
+
+}  // namespace
+
 std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::string& src) {
   const urdf::ModelInterfaceSharedPtr urdf_model = parseChecked(xml, src);
   std::vector<LinkVisuals> out;
@@ -279,36 +312,8 @@ std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::stri
       if (!vp || !vp->geometry) continue;
       if (!finitePose(vp->origin)) throw ModelError(src + ": link '" + name + "': visual origin is not finite");
       VisualShape v;
+      if (!shapeOf(*vp->geometry, v)) continue;
       v.origin = toTransform(vp->origin);
-      const urdf::Geometry& g = *vp->geometry;
-      switch (g.type) {
-        case urdf::Geometry::BOX: {
-          const auto& b = static_cast<const urdf::Box&>(g);
-          v.kind = VisualShape::Kind::Box;
-          v.size = toVec(b.dim);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& c = static_cast<const urdf::Cylinder&>(g);
-          v.kind = VisualShape::Kind::Cylinder;
-          v.size = Vec3(c.radius, c.length, 0.0);
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const auto& sp = static_cast<const urdf::Sphere&>(g);
-          v.kind = VisualShape::Kind::Sphere;
-          v.size = Vec3(sp.radius, 0.0, 0.0);
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          const auto& m = static_cast<const urdf::Mesh&>(g);
-          v.kind = VisualShape::Kind::Mesh;
-          v.mesh_filename = m.filename;
-          v.mesh_scale = toVec(m.scale);
-          break;
-        }
-        default: continue;
-      }
       if (!v.size.allFinite() || !v.mesh_scale.allFinite())
         throw ModelError(src + ": link '" + name + "': visual geometry is not finite");
       urdf::MaterialSharedPtr mat = vp->material;
@@ -327,6 +332,32 @@ std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::stri
       lv.shapes.push_back(std::move(v));
     }
     out.push_back(std::move(lv));
+  }
+  return out;
+}
+
+std::vector<LinkCollisions> loadUrdfCollisions(const std::string& xml, const std::string& src) {
+  const urdf::ModelInterfaceSharedPtr urdf_model = parseChecked(xml, src);
+  std::vector<LinkCollisions> out;
+  // Links in name order (urdfdom keeps them in a map): deterministic output.
+  for (const auto& [name, lp] : urdf_model->links_) {
+    if (!lp) continue;
+    LinkCollisions lc;
+    lc.link = name;
+    for (std::size_t i = 0; i < lp->collision_array.size(); ++i) {
+      const urdf::CollisionSharedPtr& cp = lp->collision_array[i];
+      if (!cp || !cp->geometry) continue;
+      const std::string what = "link '" + name + "': collision[" + std::to_string(i) + "]";
+      if (!finitePose(cp->origin)) throw ModelError(src + ": " + what + ": origin is not finite");
+      CollisionShape c;
+      c.index = static_cast<int>(i);
+      if (!shapeOf(*cp->geometry, c.shape)) continue;
+      c.shape.origin = toTransform(cp->origin);
+      if (!c.shape.size.allFinite() || !c.shape.mesh_scale.allFinite())
+        throw ModelError(src + ": " + what + ": geometry is not finite");
+      lc.shapes.push_back(std::move(c));
+    }
+    out.push_back(std::move(lc));
   }
   return out;
 }

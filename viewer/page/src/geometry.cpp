@@ -66,12 +66,7 @@ class MeshTable {
   }
 
  private:
-  std::string resolve(const std::string& filename) const {
-    std::error_code ec;
-    for (const fs::path& c : meshCandidates(filename, urdf_dir_))
-      if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
-    return "";
-  }
+  std::string resolve(const std::string& filename) const { return resolveMesh(filename, urdf_dir_); }
   json& meshes_;
   fs::path urdf_dir_;
   std::map<std::string, int> index_;  // resolved path and scale -> index in meshes

@@ -12,6 +12,7 @@
 
 #include "fulcrum/engine/model.h"
 #include "fulcrum/io/log.h"
+#include "fulcrum/robots/mesh.h"
 #include "fulcrum/sim/contact.h"
 #include "fulcrum/view/view.h"
 
@@ -41,24 +42,17 @@ std::string readText(const std::string& path, const std::string& what);
 std::string fmt(double x);
 
 // ---- meshes.cpp ----
-struct Mesh {
-  std::vector<float> positions;  // x y z per vertex (scaled)
-  std::vector<std::uint32_t> indices;
-};
-// Any format assimp reads (STL, OBJ, DAE, ...), scaled; the scene's node
-// transforms applied, every triangle of every mesh in one. Throws
-// std::runtime_error with assimp's reason.
-Mesh readMesh(const std::string& path, const Vec3& scale);
+// The robots library reads meshes and resolves their paths (robots/mesh.h):
+// one resolver and one reader for the page and the collision hulls.
+using Mesh = robots::TriangleMesh;
+using robots::readMesh;
+using robots::resolveMesh;
 // Vertex clustering: vertices merged on a grid of `cells` cells along the
 // longest side, degenerate and repeated triangles dropped.
 Mesh decimate(const Mesh& m, int cells);
 // The mesh as the page reads it: positions quantised to Uint16 over the
 // bounding box, indices as Uint16 (fewer than 65536 vertices) or Uint32.
 json encodeMesh(const Mesh& m, const std::string& source, std::size_t triangles_read);
-// Where a URDF mesh filename points: package://PKG/REST against the URDF's
-// folder and its parents (a folder named PKG, or holding PKG/) and each
-// ROS_PACKAGE_PATH entry; file://ABS; a relative path against the URDF's folder.
-std::vector<fs::path> meshCandidates(const std::string& filename, const fs::path& urdf_dir);
 
 // ---- geometry.cpp ----
 // The links as the page draws them: per link frame of the model (model order)

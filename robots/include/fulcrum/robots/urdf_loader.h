@@ -77,4 +77,22 @@ struct LinkVisuals {
 // be a URDF that loadUrdfString accepts. Throws ModelError("<source>: ...").
 std::vector<LinkVisuals> loadUrdfVisuals(const std::string& xml, const std::string& source_name);
 
+// One <collision> of a link: its shape as written (VisualShape: kind, origin,
+// size, mesh filename and scale; the colour fields unused) and its position
+// among the link's <collision> elements (from 0, counting every element).
+struct CollisionShape {
+  int index = 0;
+  VisualShape shape;
+};
+
+struct LinkCollisions {
+  std::string link;
+  std::vector<CollisionShape> shapes;  // file order
+};
+
+// Every link of the URDF (by name) with its <collision> elements. The text must
+// be a URDF that loadUrdfString accepts. Throws ModelError("<source>: ...") for
+// an origin or a size that is not finite.
+std::vector<LinkCollisions> loadUrdfCollisions(const std::string& xml, const std::string& source_name);
+
 }  // namespace fulcrum::robots
