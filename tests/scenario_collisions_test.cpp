@@ -20,9 +20,10 @@
 
 #include <gtest/gtest.h>
 
-#include "fulcrum/robots/mesh.h"
+#include "fulcrum/robots/mesh_path.h"
 #include "fulcrum/robots/urdf_loader.h"
 #include "fulcrum/scenario/collisions.h"
+#include "fulcrum/scenario/mesh.h"
 #include "fulcrum/scenario/scenario.h"
 #include "fulcrum/sim/world.h"
 
@@ -379,7 +380,7 @@ void checkMeshes(const SharedRobot& r, const scenario::CollisionGeometry& cg, in
       const GeometrySpec* g = byName(cg.geometries, name);
       ASSERT_NE(g, nullptr) << name;
       const auto t0 = Clock::now();
-      const robots::TriangleMesh m = robots::readMesh(robots::resolveMesh(c.shape.mesh_filename, dir), c.shape.mesh_scale);
+      const scenario::TriangleMesh m = scenario::readMesh(robots::resolveMesh(c.shape.mesh_filename, dir), c.shape.mesh_scale);
       const auto t1 = Clock::now();
       std::set<std::array<double, 3>> verts;
       std::vector<Vec3> pts;

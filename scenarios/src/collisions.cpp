@@ -15,8 +15,9 @@ extern "C" {
 }
 
 #include "fulcrum/io/log.h"
-#include "fulcrum/robots/mesh.h"
+#include "fulcrum/robots/mesh_path.h"
 #include "fulcrum/robots/urdf_loader.h"
+#include "fulcrum/scenario/mesh.h"
 #include "fulcrum/scenario/scenario.h"
 
 namespace fulcrum::scenario {
@@ -318,7 +319,7 @@ CollisionGeometry loadCollisionGeometry(const std::string& urdf_text, const std:
           if (it == hulls.end()) {
             MeshHull h;
             try {
-              const robots::TriangleMesh m = robots::readMesh(found, v.mesh_scale);
+              const TriangleMesh m = readMesh(found, v.mesh_scale);
               std::vector<Vec3> pts(m.positions.size() / 3);
               for (std::size_t i = 0; i < pts.size(); ++i)
                 pts[i] = Vec3(m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]);

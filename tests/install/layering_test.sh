@@ -53,6 +53,6 @@ check_needed sim libfulcrum_engine
 check_needed io libfulcrum_sim libfulcrum_engine
 check_needed robots libfulcrum_engine liburdfdom libconsole_bridge libtinyxml
 check_needed control libfulcrum_engine
-check_needed view libfulcrum_ libassimp
+check_needed view libfulcrum_
 [ $status = 0 ] && echo "layering: OK"
 exit $status

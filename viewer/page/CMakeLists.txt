@@ -1,6 +1,6 @@
 # fulcrum::view: the replay page of a run (docs/viewer.md), called by
 # `fulcrum view` and the Python module's fulcrum.view. Meshes are read by
-# fulcrum::robots (robots/mesh.h, assimp); nlohmann-json is used in the .cpp files only.
+# fulcrum::scenario (scenario/mesh.h, assimp); nlohmann-json is used in the .cpp files only.
 fulcrum_add_library(view view
   SOURCES src/view.cpp src/encode.cpp src/meshes.cpp src/geometry.cpp src/signals.cpp
   PUBLIC fulcrum::scenario fulcrum::io fulcrum::sim fulcrum::engine

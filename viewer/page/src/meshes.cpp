@@ -1,4 +1,4 @@
-// Meshes: read by robots::readMesh (assimp: STL, OBJ, DAE and the other
+// Meshes: read by scenario::readMesh (assimp: STL, OBJ, DAE and the other
 // formats it knows), decimated by vertex clustering and quantised for the page.
 #include <algorithm>
 #include <array>

@@ -12,7 +12,8 @@
 
 #include "fulcrum/engine/model.h"
 #include "fulcrum/io/log.h"
-#include "fulcrum/robots/mesh.h"
+#include "fulcrum/robots/mesh_path.h"
+#include "fulcrum/scenario/mesh.h"
 #include "fulcrum/sim/contact.h"
 #include "fulcrum/view/view.h"
 
@@ -42,11 +43,12 @@ std::string readText(const std::string& path, const std::string& what);
 std::string fmt(double x);
 
 // ---- meshes.cpp ----
-// The robots library reads meshes and resolves their paths (robots/mesh.h):
-// one resolver and one reader for the page and the collision hulls.
-using Mesh = robots::TriangleMesh;
-using robots::readMesh;
+// Mesh paths resolved by robots::resolveMesh (robots/mesh_path.h), files read
+// by scenario::readMesh (scenario/mesh.h): one resolver and one reader for the
+// page and the collision hulls.
+using Mesh = scenario::TriangleMesh;
 using robots::resolveMesh;
+using scenario::readMesh;
 // Vertex clustering: vertices merged on a grid of `cells` cells along the
 // longest side, degenerate and repeated triangles dropped.
 Mesh decimate(const Mesh& m, int cells);

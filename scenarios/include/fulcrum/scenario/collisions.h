@@ -2,7 +2,7 @@
 // "Collision geometry from the URDF").
 //
 // Sphere, box and cylinder are taken as themselves. A <mesh filename scale>
-// (STL, OBJ, DAE: robots::readMesh, paths resolved by robots::resolveMesh as
+// (STL, OBJ, DAE: scenario::readMesh, paths resolved by robots::resolveMesh as
 // the viewer resolves them) becomes the convex hull of its scaled vertices
 // (qhull), its vertices sorted lexicographically (x, then y, then z). A hull
 // with more than max_hull_vertices vertices is reduced, deterministically
