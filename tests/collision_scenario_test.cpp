@@ -48,10 +48,10 @@ std::string errorOf(const std::string& yaml) {
 
 // The G1 on its ankle-roll links' soles, settled onto the floor, passive (no
 // actuators: every joint free), for `duration` seconds.
-std::string g1Fall(bool collisions, double duration) {
+std::string g1Fall(bool collisions, double duration, const std::string& dt = "0.00025") {
   return "name: g1_fall\n"
          "robot: {urdf: " + kG1 + ", floating: true, collisions: " + (collisions ? "true" : "false") + "}\n" +
-         "physics: {dt: 0.00025, duration: " + std::to_string(duration) + "}\n"
+         "physics: {dt: " + dt + ", duration: " + std::to_string(duration) + "}\n"
          "contact:\n"
          "  soles:\n"
          "    - {frame: left_ankle_roll_link, length: 0.2, width: 0.1}\n"
@@ -109,6 +109,7 @@ TEST(CollisionScenario, BadKeysAreOneLineNamingTheKey) {
 // The lowest z of the pelvis (the floating base) over a run, and how it ended.
 struct Fall {
   double min_base_z = 1e9;
+  double max_depth = 0.0;  // of any geometry slot, over the run
   bool diverged = false;
   int touching_geometries = 0;
 };
@@ -122,6 +123,8 @@ Fall fall(const ScenarioSpec& spec) {
       break;
     }
     f.min_base_z = std::min(f.min_base_z, r.world().state().q[2]);
+    for (std::size_t g = 0; g < r.world().contact().geometries().size(); ++g)
+      f.max_depth = std::max(f.max_depth, r.world().geometryTouch(static_cast<int>(g)).depth);
   }
   for (std::size_t g = 0; g < r.world().contact().geometries().size(); ++g)
     f.touching_geometries += r.world().geometryTouch(static_cast<int>(g)).slots > 0;
@@ -135,16 +138,21 @@ TEST(CollisionScenario, G1FallsThroughTheFloorWithoutItsCollisionsAndNotWithThem
     GTEST_SKIP() << kG1 << " is absent (../shared/robots)";
   }
   const ScenarioSpec soles_only = loadText("g1_soles.yaml", g1Fall(false, 1.5));
-  const ScenarioSpec whole = loadText("g1_whole.yaml", g1Fall(true, 1.5));
   const Fall a = fall(soles_only);
-  const Fall b = fall(whole);
   // Soles only: the pelvis goes below the floor (or the run diverges first).
-  EXPECT_TRUE(a.diverged || a.min_base_z < 0.0) << "min pelvis z " << a.min_base_z;
-  // With its collision geometry the floor holds it: no divergence, the pelvis
-  // stays above the floor, and links beside the feet touch it.
-  EXPECT_FALSE(b.diverged);
-  EXPECT_GT(b.min_base_z, 0.05) << "min pelvis z " << b.min_base_z;
-  EXPECT_GT(b.touching_geometries, 0);
+  EXPECT_TRUE(a.diverged || a.min_base_z < -0.1) << "min pelvis z " << a.min_base_z;
+  // With its collision geometry (the default contact.geometry) the floor holds
+  // it, at dt = 0.25 ms and at 0.5 ms: no divergence, the pelvis (its origin,
+  // inside the pelvis hull) stays above the floor, no slot sinks deeper than
+  // 2 cm (measured: 1.26 and 1.40 cm), and links beside the feet touch it.
+  for (const char* dt : {"0.00025", "0.0005"}) {
+    SCOPED_TRACE(dt);
+    const Fall b = fall(loadText("g1_whole.yaml", g1Fall(true, 3.0, dt)));
+    EXPECT_FALSE(b.diverged);
+    EXPECT_GT(b.min_base_z, 0.0) << "min pelvis z " << b.min_base_z;
+    EXPECT_LT(b.max_depth, 0.02);
+    EXPECT_GT(b.touching_geometries, 5);
+  }
 }
 
 }  // namespace

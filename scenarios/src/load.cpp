@@ -248,7 +248,20 @@ void parseGround(const Ctx& c, const YAML::Node& n, ScenarioSpec& s) {
 
 }  // namespace
 
-sim::ContactParams defaultGeometryParams() { return sim::ContactParams{}; }
+// Stiffer than a sole point's (2e4 N/m, 200 N s/m): a humanoid lying on its
+// collision geometry rests on a few slots. With these the public G1 and H1
+// collapsing from standing stay within 1.8 cm of penetration and are stable at
+// dt = 0.5 ms; the G1 diverges at 1 ms (docs/contact.md, "Collision geometry
+// in a scenario").
+sim::ContactParams defaultGeometryParams() {
+  sim::ContactParams p;
+  p.stiffness = 1.0e5;
+  p.damping = 1.0e3;
+  p.tangential_stiffness = 1.0e5;
+  p.tangential_damping = 1.0e3;
+  p.friction = 0.8;
+  return p;
+}
 
 namespace {
 

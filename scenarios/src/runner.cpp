@@ -16,6 +16,7 @@
 #include "fulcrum/engine/rnea.h"
 #include "fulcrum/io/log.h"
 #include "fulcrum/robots/urdf_loader.h"
+#include "fulcrum/scenario/collisions.h"
 #include "fulcrum/scenario/scenario.h"
 #include "fulcrum/version.h"
 
@@ -252,6 +253,32 @@ CommandScript commandScript(const ScenarioSpec& s, const Model& model, const std
   return script;
 }
 
+// robot.collisions: the URDF's collision geometry, but on the bodies that
+// carry a sole (a link with a sole uses the sole against the ground: the
+// paper's F/T sensors and ZMP). contact.geometry.links must name links.
+std::vector<sim::GeometrySpec> collisionGeometries(const ScenarioSpec& s, const Model& model, const std::string& urdf,
+                                                   std::vector<std::string>& warnings) {
+  CollisionOptions o;
+  o.params = s.geometry_params;
+  o.link_params = s.geometry_link_params;
+  for (const auto& [link, params] : s.geometry_link_params) {
+    const int f = model.frameIndex(link);
+    if (f < 0 || model.frames[f].kind != Frame::Kind::Link)
+      fail(s, "contact.geometry.links." + link, "unknown link '" + link + "' in model '" + model.name + "'");
+  }
+  for (const sim::SoleSpec& sole : s.soles) {
+    const int body = model.frames[model.frameIndex(sole.frame)].body;  // checked by checkSoleFrames
+    for (const Frame& f : model.frames)
+      if (f.kind == Frame::Kind::Link && f.body == body &&
+          std::find(o.skip_links.begin(), o.skip_links.end(), f.name) == o.skip_links.end())
+        o.skip_links.push_back(f.name);
+  }
+  std::sort(o.skip_links.begin(), o.skip_links.end());
+  CollisionGeometry g = loadCollisionGeometry(urdf, s.model_path, model, o);
+  warnings.insert(warnings.end(), g.warnings.begin(), g.warnings.end());
+  return std::move(g.geometries);
+}
+
 // The support soles: the balance controller's, or every sole.
 std::vector<int> chooseSupportSoles(const ScenarioSpec& s, const std::vector<sim::Sole>& soles) {
   auto soleIndex = [&](const std::string& name) {
@@ -336,8 +363,11 @@ Runner::Runner(const ScenarioSpec& spec) : spec_(spec), data_(Model{}) {
 
   planPushes(model);
   CommandScript script = commandScript(s, model, acts, q0_);
+  std::vector<sim::GeometrySpec> geometries;
+  if (s.collisions) geometries = collisionGeometries(s, model, urdf_, model_warnings_);
   try {
-    world_ = std::make_unique<sim::World>(std::move(model), ground_, s.soles, specs, s.config, s.sensor_frames);
+    world_ = std::make_unique<sim::World>(std::move(model), ground_, s.soles, specs, s.config, s.sensor_frames,
+                                          std::move(geometries));
   } catch (const ModelError& e) {
     fail(s, "", e.what());
   } catch (const std::invalid_argument& e) {
