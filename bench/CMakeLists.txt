@@ -27,6 +27,10 @@ target_compile_definitions(fulcrum_bench_step PRIVATE FULCRUM_SHARED_ROBOTS="${F
                            FULCRUM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fulcrum_bench_step PRIVATE ${PROJECT_SOURCE_DIR})
 
+# World::step() with 0 to 200 collision spheres touching the ground or clear of it (docs/contact.md).
+add_executable(fulcrum_bench_geometry bench_geometry.cpp)
+target_link_libraries(fulcrum_bench_geometry PRIVATE fulcrum::engine fulcrum::sim benchmark::benchmark)
+
 # The humanoid kick's step in three layers: ABA, World::step(), the scenario's
 # step with its controller and outputs (scenarios/humanoid_kick.yaml).
 add_executable(fulcrum_bench_layers bench_layers.cpp)
