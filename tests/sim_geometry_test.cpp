@@ -207,6 +207,47 @@ TEST(SimGeometry, BoxSticksBelowTheFrictionAngleAndSlidesAboveIt) {
   }
 }
 
+// The coefficient of restitution of the clipped spring-damper. Without
+// gravity, a sphere meeting the ground at v0 has depth x(t) = (v0 / w_d)
+// e^(-z w t) sin(w_d t) until the force k x + c x' (no adhesion) falls to 0:
+// w^2 x + 2 z w x' = 0 gives tan(w_d t*) = -2 z sqrt(1 - z^2) / (1 - 2 z^2),
+// and the rebound is x'(t*) = v0 e^(-z w t*) (cos(w_d t*) - (z w / w_d) sin(w_d t*)).
+// It leaves before x = 0, before the unclipped damper would pull it back, so e
+// is above the unclipped e^(-z pi / sqrt(1 - z^2)).
+TEST(SimGeometry, DropReboundsWithTheClippedSpringDampersRestitution) {
+  const double m = 1.0, r = 0.05, k = 1e5, v0 = 1.0;
+  Model model = floatingBody(m, Mat3::Identity() * 0.4 * m * r * r);
+  model.gravity = Vec3::Zero();
+  for (const double zeta : {0.05, 0.2, 0.4}) {
+    SCOPED_TRACE(zeta);
+    const double w = std::sqrt(k / m), wd = w * std::sqrt(1.0 - zeta * zeta);
+    GeometrySpec g = geometry(GeometryKind::Sphere, k, 0.8);
+    g.radius = r;
+    g.params.damping = 2.0 * zeta * std::sqrt(k * m);
+    World world(model, std::make_shared<sim::StaticGround>(), {}, {}, config(2e-6), {}, {g});
+    VecX v = VecX::Zero(model.nv);
+    v[5] = -v0;  // body-frame linear z = world z (upright)
+    world.reset(pose(model, Vec3(0.0, 0.0, r)), v);
+    bool touched = false;
+    double rebound = 0.0;
+    for (long i = 0; i < 100000; ++i) {
+      ASSERT_EQ(world.step(), sim::StepStatus::Ok);
+      const bool touching = world.geometryContacts()[0].status != sim::PointContact::Lifted;
+      if (touching) touched = true;
+      if (touched && !touching) {
+        rebound = world.state().v[5];
+        break;
+      }
+    }
+    ASSERT_TRUE(touched);
+    const double ts = (M_PI - std::atan(2.0 * zeta * std::sqrt(1.0 - zeta * zeta) / (1.0 - 2.0 * zeta * zeta))) / wd;
+    const double e = std::exp(-zeta * w * ts) * std::abs(std::cos(wd * ts) - zeta * w / wd * std::sin(wd * ts));
+    EXPECT_NEAR(rebound / v0, e, 2e-3 * e) << "e = " << rebound / v0 << ", closed form " << e << ", unclipped "
+                                            << std::exp(-zeta * M_PI / std::sqrt(1.0 - zeta * zeta));
+    EXPECT_GT(e, std::exp(-zeta * M_PI / std::sqrt(1.0 - zeta * zeta)));
+  }
+}
+
 TEST(SimGeometry, BroadPhaseFlatStateAndDeterminism) {
   const double m = 1.0, r = 0.05;
   const Model model = floatingBody(m, Mat3::Identity() * 0.4 * m * r * r);
